@@ -60,7 +60,9 @@ fidelities:
         rpm: 600
         coning_deg: 0
         feather_deg: [-30, -10, 0, 10, 20]
-  default:          # real resolution (medium mesh), longer runs
+  default:          # real resolution (medium mesh, ~46k cells): the shipped comparison.  The
+                    # state lists are the ones 2 shared cores can run in about 80 minutes
+                    # (~700 CPU s per case); the paper level has the full sweeps.
     mesh: medium
     revolutions: 8
     average_revolutions: 1
@@ -72,18 +74,12 @@ fidelities:
         vehicle: samarai
         coning_deg: 0
         feather_deg: 5
-        rpm: [100, 200, 300, 400, 600, 800, 1000, 1250, 1500]
+        rpm: [100, 200, 400, 600, 1000, 1500]
       feather:
         vehicle: samarai
         rpm: 600
         coning_deg: 0
-        feather_deg: [-40, -35, -30, -25, -20, -15, -10, -5, 0, 5, 10, 20, 30]
-      flat_rpm:     # the seed's wing-only geometry (Figs. 4-5)
-        vehicle: flat-wing
-        pivot_r_m: [0.00219, 0.05445, -0.00074]
-        coning_deg: 0
-        feather_deg: 5
-        rpm: [100, 200, 400, 700, 1000, 1500]
+        feather_deg: [-40, -30, -20, -10, 0, 10, 20]
   paper:            # fine mesh, long runs (cluster)
     mesh: fine
     revolutions: 12
