@@ -51,3 +51,38 @@ rule cfd3d_table:
     shell:
         "{params.py} -m monocopter.cfd3d.sweep3d collect --fidelity {params.fid} "
         "--results {params.results} --out {params.out} > {log} 2>&1"
+
+
+localrules:
+    ship_cfd3d,
+
+
+# Copy this fidelity's 3-D CFD table into tables/cfd3d/ (what `monocopter validate` reads
+# on a machine without OpenFOAM) and redo the comparison there against the shipped
+# section tables.  Run explicitly:  snakemake -c2 --config fidelity=default ship_cfd3d
+rule ship_cfd3d:
+    input:
+        csv=f"{RES3D}/table/cfd3d_{FID}.csv",
+        meta=f"{RES3D}/table/cfd3d_{FID}.json",
+    output:
+        csv=f"tables/cfd3d/cfd3d_{FID}.csv",
+        meta=f"tables/cfd3d/cfd3d_{FID}.json",
+        text=f"tables/cfd3d/figures/{FID}/validate.txt",
+        compare=f"tables/cfd3d/figures/{FID}/compare.csv",
+    params:
+        py=PY,
+        figures=parent_dir("text"),
+    log:
+        f"{LOGS}/ship_cfd3d.log",
+    benchmark:
+        f"{BENCH}/ship_cfd3d.tsv"
+    conda:
+        "../envs/monocopter.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "(cp -v {input.csv} {output.csv} && cp -v {input.meta} {output.meta} "
+        "&& {params.py} -m monocopter validate --table {output.csv} --plots {params.figures} "
+        "--csv {output.compare} > {output.text}) > {log} 2>&1"
