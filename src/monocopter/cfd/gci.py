@@ -34,6 +34,13 @@ def gci3(phi1: float, phi2: float, phi3: float, n1: int, n2: int, n3: int, area:
          safety: float = 1.25) -> GCIResult:
     """GCI of a quantity on three grids with n1 > n2 > n3 cells (2-D)."""
     h1, h2, h3 = (math.sqrt(area / n) for n in (n1, n2, n3))
+    return gci3_h(phi1, phi2, phi3, h1, h2, h3, safety)
+
+
+def gci3_h(phi1: float, phi2: float, phi3: float, h1: float, h2: float, h3: float,
+           safety: float = 1.25) -> GCIResult:
+    """GCI of a quantity on three grids of representative cell sizes h1 < h2 < h3 (any
+    dimension; e.g. the cell size at the wall where the grids differ)."""
     r21, r32 = h2 / h1, h3 / h2
     e21, e32 = phi2 - phi1, phi3 - phi2
     note = ""
