@@ -44,3 +44,17 @@ def test_report_lists_cases_failures_accuracy_validation_and_flights(tmp_path):
     assert "plots_naca4406/polar_flap0.png" in text
     assert "12.5" in text
     assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_validation_lists_every_state_with_its_errors(tmp_path):
+    row = dict(sweep="feather", case="feather-00", vehicle="samarai", rpm=600, feather_deg=-10.0,
+               status="unconverged", mesh="medium", Fz_N=0.2, Fx_N=-0.03, Mz_Nm=-0.004,
+               be_Fz=0.25, be_Fz_relerr=0.24, be_Fx=0.01, be_Fx_relerr=0.2, be_Mz=-0.005, be_Mz_relerr=-0.25)
+    other = dict(row, case="feather-01", feather_deg=0.0, status="ok")
+    val = tmp_path / "validation.json"
+    val.write_text(json.dumps({"summary": {}, "models": ["be"], "frame": "wind frame", "rows": [row, other]}))
+    text = write_report(tmp_path / "r.md", "default", validations=[val]).read_text()
+    assert "**feather** (samarai, mesh medium)" in text
+    assert "| feather_deg | status | Fz CFD [N] | Fz be | Fz err be |" in text
+    assert "| -10 | unconverged | 0.2 | 0.25 | +24 % |" in text
+    assert "| 0 | ok |" in text

@@ -99,6 +99,38 @@ def json_section(title: str, path: Path, out_dir: Path) -> list[str]:
     return lines
 
 
+def validation_rows_section(path: Path, loads=("Fz", "Fx", "Mz")) -> list[str]:
+    """Per state: the CFD load, each model's value and its error relative to the state's |F| or |M|."""
+    data = json.loads(path.read_text())
+    rows, models = data.get("rows") or [], data.get("models") or []
+    if not rows:
+        return []
+    lines = [f"Per state ({data.get('frame', 'wind frame')}); error = (model - CFD) / |CFD force or moment|:", ""]
+    for sweep in dict.fromkeys(r["sweep"] for r in rows):
+        sub = [r for r in rows if r["sweep"] == sweep]
+        varied = "rpm" if len({r["rpm"] for r in sub}) > 1 else "feather_deg"
+        head = [varied, "status"]
+        for ld in loads:
+            unit = "N" if ld.startswith("F") else "N m"
+            head += [f"{ld} CFD [{unit}]"] + [f"{ld} {m}" for m in models] + [f"{ld} err {m}" for m in models]
+        lines += [f"**{sweep}** ({sub[0]['vehicle']}, mesh {sub[0].get('mesh', '?')}):", "",
+                  "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for r in sub:
+            cells = [_fmt(float(r[varied])), str(r["status"])]
+            for ld in loads:
+                col = f"{ld}_N" if ld.startswith("F") else f"{ld}_Nm"
+                cells.append(_fmt(r.get(col)))
+                cells += [_fmt(r.get(f"{m}_{ld}")) for m in models]
+                cells += [_pct(r.get(f"{m}_{ld}_relerr")) for m in models]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
+
+
+def _pct(x) -> str:
+    return f"{100 * x:+.0f} %" if isinstance(x, float) and x == x else "-"
+
+
 def benchmark_section(bench_dir: Path) -> list[str]:
     rows = []
     for f in sorted(bench_dir.rglob("*.tsv")):
@@ -138,6 +170,7 @@ def write_report(out: Path, fidelity: str, polars=(), tables=(), validations=(),
         lines += ["## Reduced-order model vs 3-D CFD", ""]
         for v in validations:
             lines += json_section("Validation", Path(v), out.parent)
+            lines += validation_rows_section(Path(v))
     if flights:
         lines += ["## Validation flights", ""]
         for f in flights:
