@@ -13,6 +13,11 @@ Description
     kinematic static pressure), same algorithm, so a case runs on either
     solver and they agree when Omega is constant.
 
+    With 'formulation absolute;' in constant/rotatingFrameProperties it
+    solves instead for the absolute velocity U (frame axes) as v1912
+    pimpleFoam with an MRF zone over every cell, Omega(t) from the same
+    Function1 (UEqn.H, pEqnAbsolute.H; docs/solver.md).
+
     Turbulence modelling is generic (laminar, RAS, LES through
     constant/turbulenceProperties); fvOptions and function objects (forces,
     forceCoeffs, ...) work as in the stock solvers.
@@ -33,7 +38,8 @@ int main(int argc, char *argv[])
     argList::addNote
     (
         "Transient incompressible solver in a frame rotating at a"
-        " time-varying rate Omega(t) (Coriolis, centrifugal and Euler terms)."
+        " time-varying rate Omega(t): relative velocity (Coriolis, centrifugal"
+        " and Euler terms) or absolute velocity (formulation absolute)."
     );
 
     #include "postProcess.H"
@@ -44,53 +50,108 @@ int main(int argc, char *argv[])
     #include "createMesh.H"
     #include "createControl.H"
     #include "createTimeControls.H"
-    #include "createFields.H"
     #include "initContinuityErrs.H"
 
-    turbulence->validate();
+    const bool absoluteFormulation =
+        rotatingFrameModel::readFormulation(mesh)
+     == rotatingFrameModel::ABSOLUTE;
 
-    // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
-
-    Info<< "\nStarting time loop\n" << endl;
-
-    while (runTime.run())
+    if (absoluteFormulation)
     {
-        #include "readTimeControls.H"
+        // --- Absolute velocity U: pimpleFoam + MRF over every cell
+        #include "createFieldsAbsolute.H"
+
+        turbulence->validate();
+
         #include "CourantNo.H"
-        #include "setDeltaT.H"
+        #include "setInitialDeltaT.H"
 
-        ++runTime;
+        Info<< "\nStarting time loop\n" << endl;
 
-        Info<< "Time = " << runTime.timeName() << nl << endl;
-
-        // Frame rate and frame velocity at the new time
-        frame.correct();
-        Info<< "Omega = " << frame.omega() << " rad/s" << endl;
-
-        // --- Pressure-velocity PIMPLE corrector loop
-        while (pimple.loop())
+        while (runTime.run())
         {
-            #include "UrelEqn.H"
+            #include "readTimeControls.H"
+            #include "CourantNo.H"
+            #include "setDeltaT.H"
 
-            // --- Pressure corrector loop
-            while (pimple.correct())
+            ++runTime;
+
+            Info<< "Time = " << runTime.timeName() << nl << endl;
+
+            frame.correct();
+            Info<< "Omega = " << frame.omega() << " rad/s" << endl;
+
+            // --- Pressure-velocity PIMPLE corrector loop
+            while (pimple.loop())
             {
-                #include "pEqn.H"
+                #include "UEqn.H"
+
+                // --- Pressure corrector loop
+                while (pimple.correct())
+                {
+                    #include "pEqnAbsolute.H"
+                }
+
+                if (pimple.turbCorr())
+                {
+                    laminarTransport.correct();
+                    turbulence->correct();
+                }
             }
 
-            // Update the absolute velocity
-            U = Urel + frame.U();
+            runTime.write();
 
-            if (pimple.turbCorr())
-            {
-                laminarTransport.correct();
-                turbulence->correct();
-            }
+            runTime.printExecutionTime(Info);
         }
+    }
+    else
+    {
+        // --- Relative velocity Urel: SRFPimpleFoam with Omega(t)
+        #include "createFields.H"
 
-        runTime.write();
+        turbulence->validate();
 
-        runTime.printExecutionTime(Info);
+        Info<< "\nStarting time loop\n" << endl;
+
+        while (runTime.run())
+        {
+            #include "readTimeControls.H"
+            #include "CourantNo.H"
+            #include "setDeltaT.H"
+
+            ++runTime;
+
+            Info<< "Time = " << runTime.timeName() << nl << endl;
+
+            // Frame rate and frame velocity at the new time
+            frame.correct();
+            Info<< "Omega = " << frame.omega() << " rad/s" << endl;
+
+            // --- Pressure-velocity PIMPLE corrector loop
+            while (pimple.loop())
+            {
+                #include "UrelEqn.H"
+
+                // --- Pressure corrector loop
+                while (pimple.correct())
+                {
+                    #include "pEqn.H"
+                }
+
+                // Update the absolute velocity
+                U = Urel + frame.U();
+
+                if (pimple.turbCorr())
+                {
+                    laminarTransport.correct();
+                    turbulence->correct();
+                }
+            }
+
+            runTime.write();
+
+            runTime.printExecutionTime(Info);
+        }
     }
 
     Info<< "End\n" << endl;

@@ -89,15 +89,22 @@ void Foam::rotatingFrameFarfieldFvPatchVectorField::updateCoeffs()
         const rotatingFrameModel& frame =
             db().lookupObject<rotatingFrameModel>(name);
 
-        // The inertial velocity in the frame's axes minus the frame
-        // velocity, at the time being solved for
+        // The inertial velocity in the frame's axes minus (relative
+        // formulation only) the frame velocity, at the time being solved for
         const scalar t = db().time().value();
-        tmp<vectorField> tU(-frame.velocity(patch().Cf(), t));
-        if (mag(inertialVelocity_) > 0)
+        if (frame.absolute())
         {
-            tU.ref() += frame.toFrame(inertialVelocity_, t);
+            operator==(frame.toFrame(inertialVelocity_, t));
         }
-        operator==(tU);
+        else
+        {
+            tmp<vectorField> tU(-frame.velocity(patch().Cf(), t));
+            if (mag(inertialVelocity_) > 0)
+            {
+                tU.ref() += frame.toFrame(inertialVelocity_, t);
+            }
+            operator==(tU);
+        }
     }
 
     fixedValueFvPatchVectorField::updateCoeffs();

@@ -21,6 +21,9 @@ Description
     stock noSlip condition on Urel.  A fixed value on every face: keep the
     far field far when V crosses it.
 
+    With 'formulation absolute' (the field is the absolute velocity U) the
+    value is R(-theta(t)) V alone; list the patch in nonRotatingPatches.
+
     When no rotatingFrameModel is registered (a utility reading the field)
     the stored value is kept.
 

@@ -5,6 +5,7 @@
 #include "rotatingFrameModel.H"
 #include "ddtScheme.H"
 #include "addToRunTimeSelectionTable.H"
+#include "emptyPolyPatch.H"
 
 namespace Foam
 {
@@ -37,6 +38,104 @@ void Foam::rotatingFrameModel::readCoeffs()
     coriolis_ = dict.lookupOrDefault<Switch>("coriolisForce", true);
     centrifugal_ = dict.lookupOrDefault<Switch>("centrifugalForce", true);
     euler_ = dict.lookupOrDefault<Switch>("eulerForce", true);
+
+    formulation_ = readFormulation(dict);
+
+    nonRotatingPatches_ =
+        dict.lookupOrDefault<wordRes>("nonRotatingPatches", wordRes());
+
+    if (formulation_ == ABSOLUTE)
+    {
+        // The absolute form has one frame term, Omega x U; the relative
+        // form's three terms have no switch there
+        for (const word key : {"coriolisForce", "centrifugalForce", "eulerForce"})
+        {
+            if (!dict.lookupOrDefault<Switch>(key, true))
+            {
+                FatalIOErrorInFunction(dict)
+                    << "Entry '" << key << " off' in " << dict.name()
+                    << " with 'formulation absolute': the absolute"
+                    << " formulation has no separate " << key
+                    << " term; remove the entry" << exit(FatalIOError);
+            }
+        }
+        setPatchMotion();
+    }
+    else if (dict.found("nonRotatingPatches"))
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entry 'nonRotatingPatches' in " << dict.name()
+            << " is for 'formulation absolute'; in the relative formulation"
+            << " give the walls at rest the rotatingFrameFarfield condition"
+            << " on Urel" << exit(FatalIOError);
+    }
+}
+
+
+void Foam::rotatingFrameModel::setPatchMotion()
+{
+    const polyBoundaryMesh& patches = mesh_.boundaryMesh();
+    const labelHashSet fixedSet(patches.patchSet(nonRotatingPatches_));
+
+    // As MRFZone::setMRFFaces with every cell in the zone: 1 included
+    // (turns with the frame), 2 excluded (coupled or nonRotatingPatches),
+    // 0 empty
+    patchMotion_.setSize(patches.size());
+    forAll(patches, patchi)
+    {
+        const polyPatch& pp = patches[patchi];
+        if (pp.coupled() || fixedSet.found(patchi))
+        {
+            patchMotion_[patchi] = 2;
+        }
+        else if (!isA<emptyPolyPatch>(pp))
+        {
+            patchMotion_[patchi] = 1;
+        }
+        else
+        {
+            patchMotion_[patchi] = 0;
+        }
+    }
+}
+
+
+Foam::rotatingFrameModel::formulationType
+Foam::rotatingFrameModel::readFormulation(const dictionary& dict)
+{
+    const word name(dict.lookupOrDefault<word>("formulation", "relative"));
+    if (name == "relative")
+    {
+        return RELATIVE;
+    }
+    if (name == "absolute")
+    {
+        return ABSOLUTE;
+    }
+    FatalIOErrorInFunction(dict)
+        << "Entry 'formulation' is '" << name << "' in " << dict.name()
+        << ": allowed relative (Urel, default) or absolute (U)"
+        << exit(FatalIOError);
+    return RELATIVE;
+}
+
+
+Foam::rotatingFrameModel::formulationType
+Foam::rotatingFrameModel::readFormulation(const fvMesh& mesh)
+{
+    const IOdictionary dict
+    (
+        IOobject
+        (
+            dictName,
+            mesh.time().constant(),
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE,
+            false   // not registered: the model registers its own copy
+        )
+    );
+    return readFormulation(dict);
 }
 
 
@@ -80,6 +179,9 @@ Foam::rotatingFrameModel::rotatingFrameModel(const volVectorField& Urel)
     coriolis_(true),
     centrifugal_(true),
     euler_(true),
+    formulation_(RELATIVE),
+    nonRotatingPatches_(),
+    patchMotion_(),
     Uframe_
     (
         IOobject
@@ -102,7 +204,10 @@ Foam::rotatingFrameModel::rotatingFrameModel(const volVectorField& Urel)
         << ", omega(t) '" << omega_->type() << "'"
         << ", Coriolis " << (coriolis_ ? "on" : "off")
         << ", centrifugal " << (centrifugal_ ? "on" : "off")
-        << ", Euler " << (euler_ ? "on" : "off") << nl
+        << ", Euler " << (euler_ ? "on" : "off")
+        << ", formulation "
+        << (formulation_ == ABSOLUTE ? "absolute (U)" : "relative (Urel)")
+        << nl
         << "    Omega(" << mesh_.time().value() << ") = "
         << omega() << " rad/s" << endl;
 
@@ -191,6 +296,11 @@ Foam::vector Foam::rotatingFrameModel::toFrame
 
 void Foam::rotatingFrameModel::correct()
 {
+    if (formulation_ == ABSOLUTE)
+    {
+        return;   // no Euler term, no frame velocity field to keep
+    }
+
     // primitiveFieldRef() stores the old-time level once per time step
     Uframe_.primitiveFieldRef() = frameVelocity(omega(), mesh_.C());
 }
@@ -223,6 +333,13 @@ Foam::tmp<Foam::volVectorField> Foam::rotatingFrameModel::U() const
 
 Foam::tmp<Foam::volVectorField::Internal> Foam::rotatingFrameModel::Su() const
 {
+    if (formulation_ == ABSOLUTE)
+    {
+        FatalErrorInFunction
+            << "The relative formulation's frame terms were asked for with"
+            << " 'formulation absolute'" << exit(FatalError);
+    }
+
     const dimensionedVector Omega("Omega", dimless/dimTime, omega());
     const dimensionedVector origin("origin", dimLength, origin_);
 
@@ -268,6 +385,132 @@ Foam::tmp<Foam::volVectorField::Internal> Foam::rotatingFrameModel::Su() const
     }
 
     return tSu;
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::rotatingFrameModel::DDt
+(
+    const volVectorField& U
+) const
+{
+    // As MRFZoneList::DDt + MRFZone::addCoriolis
+    tmp<volVectorField> tacceleration
+    (
+        new volVectorField
+        (
+            IOobject
+            (
+                "rotatingFrame:acceleration",
+                U.mesh().time().timeName(),
+                U.mesh()
+            ),
+            U.mesh(),
+            dimensionedVector(U.dimensions()/dimTime, Zero)
+        )
+    );
+    vectorField& ddtUc = tacceleration.ref().primitiveFieldRef();
+    const vectorField& Uc = U;
+    const vector Omega = omega();
+
+    forAll(ddtUc, celli)
+    {
+        ddtUc[celli] += (Omega ^ Uc[celli]);
+    }
+
+    return tacceleration;
+}
+
+
+void Foam::rotatingFrameModel::makeRelative(surfaceScalarField& phi) const
+{
+    // As MRFZone::makeRelativeRhoFlux (rho = 1)
+    const surfaceVectorField& Cf = mesh_.Cf();
+    const surfaceVectorField& Sf = mesh_.Sf();
+    const vector Omega = omega();
+
+    const vectorField& Cfi = Cf;
+    const vectorField& Sfi = Sf;
+    scalarField& phii = phi.primitiveFieldRef();
+
+    forAll(phii, facei)
+    {
+        phii[facei] -= (Omega ^ (Cfi[facei] - origin_)) & Sfi[facei];
+    }
+
+    surfaceScalarField::Boundary& phibf = phi.boundaryFieldRef();
+    forAll(phibf, patchi)
+    {
+        if (patchMotion_[patchi] == 1)
+        {
+            phibf[patchi] = 0.0;
+        }
+        else if (patchMotion_[patchi] == 2)
+        {
+            scalarField& pphi = phibf[patchi];
+            const vectorField& pCf = Cf.boundaryField()[patchi];
+            const vectorField& pSf = Sf.boundaryField()[patchi];
+            forAll(pphi, i)
+            {
+                pphi[i] -= (Omega ^ (pCf[i] - origin_)) & pSf[i];
+            }
+        }
+    }
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::rotatingFrameModel::relative
+(
+    const tmp<scalarField>& tphi,
+    const label patchi
+) const
+{
+    // As MRFZoneList::relative + MRFZone::makeRelativeRhoFlux (one patch)
+    tmp<scalarField> rphi(Foam::New(tphi, true));
+    scalarField& pphi = rphi.ref();
+    const vector Omega = omega();
+
+    if (patchMotion_[patchi] == 1)
+    {
+        pphi = 0.0;
+    }
+    else if (patchMotion_[patchi] == 2)
+    {
+        const vectorField& pCf = mesh_.Cf().boundaryField()[patchi];
+        const vectorField& pSf = mesh_.Sf().boundaryField()[patchi];
+        forAll(pphi, i)
+        {
+            pphi[i] -= (Omega ^ (pCf[i] - origin_)) & pSf[i];
+        }
+    }
+    tphi.clear();
+
+    return rphi;
+}
+
+
+void Foam::rotatingFrameModel::correctBoundaryVelocity
+(
+    volVectorField& U
+) const
+{
+    // As MRFZone::correctBoundaryVelocity: the patches turning with the
+    // frame move at Omega(t) x r (r from the origin, as MRFZone)
+    const vector Omega = omega();
+    volVectorField::Boundary& Ubf = U.boundaryFieldRef();
+
+    forAll(Ubf, patchi)
+    {
+        if (patchMotion_[patchi] == 1)
+        {
+            const vectorField& patchC = mesh_.Cf().boundaryField()[patchi];
+            vectorField pfld(Ubf[patchi]);
+            forAll(pfld, i)
+            {
+                pfld[i] = (Omega ^ (patchC[i] - origin_));
+            }
+            Ubf[patchi] == pfld;
+        }
+    }
 }
 
 

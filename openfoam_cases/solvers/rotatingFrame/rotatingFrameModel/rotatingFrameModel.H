@@ -32,6 +32,23 @@ Description
     With constant omega and the three terms on, the operations are those of
     the stock SRF::SRFModel (SRFPimpleFoam), so both give the same fields.
 
+    formulation absolute;  (default relative) selects instead the equation of
+    the ABSOLUTE velocity U, in the frame's axes, as stock pimpleFoam with an
+    MRF zone over every cell (MRFZone.C, the same operations):
+
+        ddt(U) + div(phiRel, U) + Omega x U + ... == -grad(p) + ...
+
+        phiRel = phi - (Omega x r) . Sf         (the flux relative to the frame)
+
+    with no separate centrifugal or Euler term (docs/solver.md derives it):
+    they enter through phiRel and the walls that turn with the frame, which
+    get U = Omega(t) x r on every patch not listed in
+
+        nonRotatingPatches (side top bottom);   // walls at rest (wordRes)
+
+    (empty and coupled patches excepted).  The three force switches belong to
+    the relative formulation and must not be switched off in this one.
+
 SourceFiles
     rotatingFrameModel.C
 
@@ -46,6 +63,8 @@ SourceFiles
 #include "Function1.H"
 #include "Switch.H"
 #include "autoPtr.H"
+#include "wordRes.H"
+#include "surfaceFields.H"
 
 namespace Foam
 {
@@ -54,8 +73,20 @@ class rotatingFrameModel
 :
     public IOdictionary
 {
+public:
+
+    //- Which velocity the solver carries
+    enum formulationType
+    {
+        RELATIVE,   //!< Urel, with Coriolis, centrifugal and Euler terms
+        ABSOLUTE    //!< U (absolute, frame axes), MRF-like
+    };
+
+private:
+
     // Private data
 
+        //- The solved velocity: Urel (relative) or U (absolute)
         const volVectorField& Urel_;
         const fvMesh& mesh_;
 
@@ -72,6 +103,16 @@ class rotatingFrameModel
         Switch centrifugal_;
         Switch euler_;
 
+        formulationType formulation_;
+
+        //- Patches at rest in the inertial frame (absolute formulation)
+        wordRes nonRotatingPatches_;
+
+        //- Per patch, absolute formulation: 0 untouched (empty), 1 turns
+        //  with the frame (U = Omega x r, zero relative flux), 2 not
+        //  turning (coupled or listed in nonRotatingPatches)
+        labelList patchMotion_;
+
         //- Frame velocity Omega x r at cell centres, kept with its old-time
         //  levels for the Euler term
         volVectorField Uframe_;
@@ -84,6 +125,10 @@ class rotatingFrameModel
     // Private Member Functions
 
         void readCoeffs();
+
+        //- Fill patchMotion_ from nonRotatingPatches_ (as MRFZone's faces
+        //  of a zone that holds every cell)
+        void setPatchMotion();
 
         //- Omega x r_perp at the given positions for a rotation vector
         tmp<vectorField> frameVelocity
@@ -104,9 +149,20 @@ public:
     static const word dictName;
 
 
+    // Static Functions
+
+        //- The 'formulation' entry of a dictionary (default relative);
+        //  FatalIOError naming the entry if it is neither
+        static formulationType readFormulation(const dictionary& dict);
+
+        //- The 'formulation' entry of constant/rotatingFrameProperties
+        static formulationType readFormulation(const fvMesh& mesh);
+
+
     // Constructors
 
-        //- Construct from the relative velocity; reads the dictionary
+        //- Construct from the solved velocity (Urel in the relative
+        //  formulation, U in the absolute one); reads the dictionary
         explicit rotatingFrameModel(const volVectorField& Urel);
 
 
@@ -119,6 +175,8 @@ public:
         const vector& origin() const { return origin_; }
         const vector& axis() const { return axis_; }
         bool eulerForce() const { return euler_; }
+        formulationType formulation() const { return formulation_; }
+        bool absolute() const { return formulation_ == ABSOLUTE; }
 
         //- Rotation vector Omega(t) = omega(t) axis [rad/s]
         vector omega(const scalar t) const;
@@ -154,6 +212,27 @@ public:
 
         //- Coriolis + centrifugal + Euler terms (left-hand side) [m/s^2]
         tmp<volVectorField::Internal> Su() const;
+
+
+        // Absolute formulation (as MRFZone/MRFZoneList for a zone of every
+        // cell; Omega at the current time)
+
+            //- Omega x U at the cells, zero on the boundary [m/s^2]
+            tmp<volVectorField> DDt(const volVectorField& U) const;
+
+            //- Make an absolute face flux relative to the frame: subtract
+            //  (Omega x r).Sf; zero on the patches turning with the frame
+            void makeRelative(surfaceScalarField& phi) const;
+
+            //- The same for one patch's flux (constrainPressure)
+            tmp<scalarField> relative
+            (
+                const tmp<scalarField>& tphi,
+                const label patchi
+            ) const;
+
+            //- U = Omega x r on the patches turning with the frame
+            void correctBoundaryVelocity(volVectorField& U) const;
 
         //- Re-read the dictionary if modified
         virtual bool read();
