@@ -298,10 +298,11 @@ def test_spin_up_to_solid_body_rotation(tmp_path):
     "entries, names",
     [
         ("formulation absolut;\n", ["formulation", "absolut", "relative", "absolute"]),
+        ("formulation 3;\n", ["formulation"]),
         ("formulation absolute;\neulerForce off;\n", ["eulerForce"]),
         ("formulation relative;\nnonRotatingPatches (outer);\n", ["nonRotatingPatches"]),
     ],
-    ids=["unknown-formulation", "switch-off-in-absolute", "nonRotatingPatches-in-relative"],
+    ids=["unknown-formulation", "number-formulation", "switch-off-in-absolute", "nonRotatingPatches-in-relative"],
 )
 def test_malformed_formulation_is_fatal(tmp_path, entries, names):
     case = make_case("closedCylinder", tmp_path / "case", closed_cylinder_subs(

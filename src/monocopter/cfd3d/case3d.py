@@ -5,13 +5,17 @@ the CFD z axis, coning and feather [deg] of Omega in the body frame, the vehicle
 placed by geometry.placement.  The far field is air at rest in the inertial
 frame, so the relative velocity starts (and stays, far away) at -Omega x r.
 
-Three solvers (`solver` in the spec, docs/cfd3d.md):
+Four solvers (`solver` in the spec, docs/cfd3d.md):
 - pimpleFoam-MRF (default; stock pimpleFoam with an MRF zone over every cell):
   the rotating-frame equations for the absolute velocity U, constant Omega;
 - SRFPimpleFoam (stock): the relative velocity Urel, constant Omega;
 - rotatingFramePimpleFoam (the project's, openfoam_cases/solvers/): Urel with
-  Omega(t) from constant/rotatingFrameProperties and the Euler term.
-At constant RPM all three solve the same equations.  The relative-velocity forms
+  Omega(t) from constant/rotatingFrameProperties and the Euler term;
+- rotatingFramePimpleFoam-absolute: the project's solver with `formulation
+  absolute`, the absolute velocity U with the discrete equations of
+  pimpleFoam-MRF (the same fields to round-off at constant RPM), Omega(t) from
+  constant/rotatingFrameProperties.
+At constant RPM all four solve the same equations.  The relative-velocity forms
 carry -Omega x r (75 m/s at the wall at 600 RPM) and drift on these meshes, so
 the absolute-velocity form is the default.
 """
@@ -35,11 +39,14 @@ from ..vehicle import load_vehicle
 from . import geometry, mesh3d
 
 TEMPLATE = "rotor3d"
-SOLVERS = ("pimpleFoam-MRF", "SRFPimpleFoam", "rotatingFramePimpleFoam")
+SOLVERS = ("pimpleFoam-MRF", "SRFPimpleFoam", "rotatingFramePimpleFoam", "rotatingFramePimpleFoam-absolute")
+# solvers for the absolute velocity U (U = 0 far away, fixed time step)
+ABSOLUTE_SOLVERS = ("pimpleFoam-MRF", "rotatingFramePimpleFoam-absolute")
 # solver name -> (OpenFOAM application, velocity field, rotation dictionary in constant/)
 APPLICATIONS = {"pimpleFoam-MRF": ("pimpleFoam", "U", "MRFProperties"),
                 "SRFPimpleFoam": ("SRFPimpleFoam", "Urel", "SRFProperties"),
-                "rotatingFramePimpleFoam": ("rotatingFramePimpleFoam", "Urel", "rotatingFrameProperties")}
+                "rotatingFramePimpleFoam": ("rotatingFramePimpleFoam", "Urel", "rotatingFrameProperties"),
+                "rotatingFramePimpleFoam-absolute": ("rotatingFramePimpleFoam", "U", "rotatingFrameProperties")}
 FAR_PATCHES = ("side", "top", "bottom")
 
 
@@ -136,7 +143,7 @@ def build_case(spec: CaseSpec, case_dir: Path) -> dict:
     loc = (0.37 * dom.core_half, 0.29 * dom.core_half, 0.61 * dom.z_up)
     (case_dir / "system" / "snappyHexMeshDict").write_text(mesh3d.snappy_dict(lev, stls, r_swept, span, loc))
 
-    fixed_dt = spec.solver == "pimpleFoam-MRF"
+    fixed_dt = spec.solver in ABSOLUTE_SOLVERS
     nx, ny = _split(int(spec.nprocs))
     patches = " ".join(['"wing.*"'] + (["disc"] if "disc" in surfaces else []))
     cofr = " ".join(f"{c:.10g}" for c in pl.cm_cfd)
@@ -158,12 +165,27 @@ def build_case(spec: CaseSpec, case_dir: Path) -> dict:
                 "constant/transportProperties") + ((f"constant/{rot_dict}",) if rot_dict else ()):
         p = case_dir / rel
         p.write_text(_fill(p.read_text(), values))
+    if spec.solver == "rotatingFramePimpleFoam-absolute":
+        (case_dir / "constant" / "rotatingFrameProperties").write_text(_absolute_frame_dict(values["OMEGA"]))
     facts = {"spec": asdict(spec), "span_m": span, "swept_radius_m": r_swept, "domain": asdict(dom),
              "mesh_level": asdict(lev), "cm_cfd_m": pl.cm_cfd.tolist(), "C_wb": pl.C_wb.tolist(),
              "pivot_r_m": pl.pivot_r.tolist(), "cm_r_m": pl.cm_r.tolist(),
              "surfaces": {k: int(len(t)) for k, t in surfaces.items()}}
     (case_dir / "case3d.json").write_text(json.dumps(facts, indent=1))
     return facts
+
+
+def _absolute_frame_dict(omega: str) -> str:
+    """rotatingFrameProperties of the absolute formulation: the frame of MRFProperties (omega [rad/s])."""
+    return ("FoamFile { version 2.0; format ascii; class dictionary; object rotatingFrameProperties; }\n"
+            "// rotatingFramePimpleFoam, absolute velocity U (docs/solver.md): the equations of\n"
+            "// pimpleFoam + MRF over every cell; the container walls are at rest, the vehicle's\n"
+            "// walls turn with the frame (U = Omega x r)\n"
+            "formulation     absolute;\n"
+            "origin          (0 0 0);\n"
+            "axis            (0 0 1);\n"
+            f"omega           constant {omega};\n"
+            f"nonRotatingPatches ({' '.join(FAR_PATCHES)});\n")
 
 
 def time_step(spec: CaseSpec, lev: mesh3d.MeshLevel, dom: mesh3d.Domain, swept_radius: float) -> float:
@@ -226,15 +248,17 @@ def _read_vector_field(path: Path) -> np.ndarray:
 def write_initial_velocity(case_dir: Path, omega: float, solver: str = "pimpleFoam-MRF") -> None:
     """The velocity at t = 0: air at rest in the inertial frame.
 
-    pimpleFoam-MRF: U = 0 (absolute velocity), the vehicle's walls turn with the
-    frame (MRF sets them to Omega x r), the container's walls are at rest.
+    pimpleFoam-MRF and rotatingFramePimpleFoam-absolute: U = 0 (absolute velocity),
+    the vehicle's walls turn with the frame (the solver sets them to Omega x r), the
+    container's walls are at rest.
     Relative-velocity solvers: Urel = -Omega x r at every cell centre, noSlip on the
     vehicle, -Omega x r on the container's walls (at rest in the inertial frame).
     """
     case_dir = Path(case_dir)
     head = "FoamFile {{ version 2.0; format ascii; class volVectorField; object {}; }}\ndimensions [0 1 -1 0 0 0 0];\n"
-    if solver == "pimpleFoam-MRF":
-        _run(["topoSet"], case_dir, "topoSet")
+    if solver in ABSOLUTE_SOLVERS:
+        if solver == "pimpleFoam-MRF":
+            _run(["topoSet"], case_dir, "topoSet")   # the MRF zone: every cell
         (case_dir / "0" / "U").write_text(
             head.format("U") + "internalField uniform (0 0 0);\nboundaryField\n{\n"
             '    "(wing.*|disc)" { type fixedValue; value uniform (0 0 0); }\n'
