@@ -284,27 +284,30 @@ def test_tiny_3d_case_runs_serial_and_parallel(tmp_path):
 @pytest.mark.openfoam
 def test_tiny_3d_case_absolute_solver_matches_pimplefoam_mrf(tmp_path):
     """rotatingFramePimpleFoam-absolute (the project's solver, formulation absolute) against
-    pimpleFoam-MRF on the tiny 3-D case, 0.1 revolution at 600 RPM (a few fixed steps): the
-    same discrete equations, so the same force and moment histories (observed: bitwise)."""
+    pimpleFoam-MRF on the tiny 3-D case, 0.1 revolution at 600 RPM (6 fixed steps), serial and
+    on 2 processes: the same discrete equations, so the same force and moment histories
+    (observed: bitwise)."""
     if case3d.solver_path("rotatingFramePimpleFoam") is None:
         pytest.skip("rotatingFramePimpleFoam is not built (bash openfoam_cases/solvers/build.sh)")
-    hist = {}
-    for solver in ("pimpleFoam-MRF", "rotatingFramePimpleFoam-absolute"):
-        spec = case3d.CaseSpec(mesh="tiny", rpm=600, feather_deg=5, revolutions=0.1, average_revolutions=0.05,
-                               solver=solver)
-        facts = case3d.run_case(spec, tmp_path / solver)
-        assert facts["error"] is None, facts["error"]
-        hist[solver] = forces3d.read_forces(tmp_path / solver)
-    log = (tmp_path / "rotatingFramePimpleFoam-absolute" / "log.solver").read_text()
-    assert "formulation absolute (U)" in log
-    (t1, F1, M1), (t2, F2, M2) = hist["pimpleFoam-MRF"], hist["rotatingFramePimpleFoam-absolute"]
-    assert len(t1) == len(t2) >= 3 and np.array_equal(t1, t2)
-    assert t1[-1] == pytest.approx(0.1 * 0.1, rel=1e-4)   # deltaT is written with 6 digits
-    for a, b in ((F2, F1), (M2, M1)):
-        assert np.abs(b).max() > 0
-        err = np.abs(a - b).max() / np.abs(b).max()
-        print(f"max|own - MRF|/max|MRF| = {err:.1e}")
-        assert err < 1e-6
+    for nprocs in (1, 2):
+        hist = {}
+        for solver in ("pimpleFoam-MRF", "rotatingFramePimpleFoam-absolute"):
+            spec = case3d.CaseSpec(mesh="tiny", rpm=600, feather_deg=5, revolutions=0.1,
+                                   average_revolutions=0.05, solver=solver, nprocs=nprocs)
+            case = tmp_path / f"{solver}-np{nprocs}"
+            facts = case3d.run_case(spec, case)
+            assert facts["error"] is None, facts["error"]
+            hist[solver] = forces3d.read_forces(case)
+        log = (tmp_path / f"rotatingFramePimpleFoam-absolute-np{nprocs}" / "log.solver").read_text()
+        assert "formulation absolute (U)" in log
+        (t1, F1, M1), (t2, F2, M2) = hist["pimpleFoam-MRF"], hist["rotatingFramePimpleFoam-absolute"]
+        assert len(t1) == len(t2) >= 3 and np.array_equal(t1, t2)
+        assert t1[-1] == pytest.approx(0.1 * 0.1, rel=1e-4)   # deltaT is written with 6 digits
+        for a, b in ((F2, F1), (M2, M1)):
+            assert np.abs(b).max() > 0
+            err = np.abs(a - b).max() / np.abs(b).max()
+            print(f"np {nprocs}: max|own - MRF|/max|MRF| = {err:.1e}")
+            assert err < 1e-6
 
 
 def test_validate_command_reads_a_table_without_openfoam(tmp_path, capsys):
