@@ -26,7 +26,8 @@ Checks, on the small verification meshes (openfoam_cases/verification/):
    - spin-up: the wall turns with the frame (U = Omega(t) x r), the fluid starts
      at rest; against the series solution of the viscous spin-up of a fluid in
      a cylinder, u_theta(r, t) (Duhamel integral over the piecewise-linear
-     Omega(t) table), and solid-body rotation Omega r at the end.
+     Omega(t) table), and solid-body rotation Omega r at the end; the relative
+     formulation on the same case too (it needs its Euler term for this).
 3. A malformed `formulation` entry, a force switch turned off and
    `nonRotatingPatches` in the relative formulation stop with a FatalIOError
    naming the entry.
@@ -261,12 +262,23 @@ def spin_up_exact(r: np.ndarray, t: float, n_terms: int = 60) -> np.ndarray:
     return omega_t * r + (special.j1(np.outer(r / RADIUS, j)) * (b_n * w)).sum(axis=1)
 
 
-def test_spin_up_to_solid_body_rotation(tmp_path):
+def run_spin_up(dest: Path, formulation: str) -> tuple[float, float, np.ndarray]:
+    """Spin-up in either formulation; returns the worst error against the series solution, the error
+    against solid-body rotation at the end (both relative to Omega R) and the last U."""
     table = "table\n(\n" + "\n".join(f"    ({t:.6f} {o:.12f})" for t, o in zip(SPIN_KNOTS, SPIN_TABLE)) + "\n)"
-    # the wall is not in nonRotatingPatches: it turns with the frame, U = Omega(t) x r
-    case = run_cylinder(tmp_path / "spinup", "type fixedValue; value uniform (0 0 0);", non_rotating="",
-                        OMEGA=table, NU=repr(SPIN_NU), END_TIME=repr(SPIN_END), DDT="backward",
-                        WRITE_INTERVAL="25")
+    subs = dict(OMEGA=table, NU=repr(SPIN_NU), END_TIME=repr(SPIN_END), DDT="backward", WRITE_INTERVAL="25")
+    if formulation == "absolute":
+        # the wall is not in nonRotatingPatches: it turns with the frame, U = Omega(t) x r
+        case = run_cylinder(dest, "type fixedValue; value uniform (0 0 0);", non_rotating="", **subs)
+    else:
+        # relative: the wall fixed in the frame is noSlip on Urel; Urel(0) = -Omega(0) x r = 0;
+        # the solver writes U = Urel + Omega x r
+        case = make_case("closedCylinder", dest, closed_cylinder_subs(**subs))
+        u = case / "0" / "Urel"
+        u.write_text(re.sub(r"outer\s*\{[^}]*\}", "outer { type noSlip; }", u.read_text(), flags=re.S))
+        run_foam("blockMesh", case)
+        run_foam("postProcess", case, "-func", "writeCellCentres", "-time", "0")
+        assert "formulation relative (Urel)" in run_foam(SOLVER, case).stdout
     c = read_internal(case / "0" / "C")
     r = np.hypot(c[:, 0], c[:, 1])
     e_theta = np.stack([-c[:, 1] / r, c[:, 0] / r, np.zeros_like(r)], axis=1)
@@ -279,14 +291,23 @@ def test_spin_up_to_solid_body_rotation(tmp_path):
         worst = max(worst, float(np.abs(u - exact).max()) / RADIUS)   # Omega_end = 1 rad/s
         n, last = n + 1, (t, u)
     t, u = last
-    solid = np.abs(u - np.cross([0.0, 0.0, 1.0], c)).max() / RADIUS
-    print(f"spin-up: max|U - u_theta e_theta|/(Omega R) over {n} times = {worst:.2e}; "
-          f"at t = {t:g} s max|U - Omega x r|/(Omega R) = {solid:.2e}")
     assert n == 24 and t == pytest.approx(SPIN_END)
-    # the error sits at the O-grid's skewed block corners (r = 0.5), where p = Omega^2 r^2 / 2
-    # is not differentiated exactly; 12x10 -> 24x20 cells per block: 4.8e-3 -> 3.0e-3 at the end
-    assert worst < 0.01
-    assert solid < 0.01
+    solid = float(np.abs(u - np.cross([0.0, 0.0, 1.0], c)).max()) / RADIUS
+    return worst, solid, u
+
+
+def test_spin_up_to_solid_body_rotation(tmp_path):
+    """Viscous spin-up with Omega(t), both formulations against the series solution."""
+    runs = {f: run_spin_up(tmp_path / f, f) for f in ("absolute", "relative")}
+    for f, (worst, solid, _) in runs.items():
+        print(f"spin-up, {f}: max|U - u_theta e_theta|/(Omega R) over the run = {worst:.2e}; "
+              f"at t = {SPIN_END:g} s max|U - Omega x r|/(Omega R) = {solid:.2e}")
+        # the error sits at the O-grid's skewed block corners (r = 0.5), where p = Omega^2 r^2 / 2
+        # is not differentiated exactly (12x10 -> 24x20 cells per block: 4.8e-3 -> 3.0e-3 at the end)
+        assert worst < 0.01
+        assert solid < 0.01
+    diff = float(np.abs(runs["absolute"][2] - runs["relative"][2]).max())
+    print(f"spin-up: max|U_absolute - U_relative| at the end = {diff:.2e} m/s")
     # the transient is not trivial: halfway through the spin-up the fluid lags the wall by far more
     mid = spin_up_exact(np.array([0.5]), 0.6)[0]
     assert abs(mid - 0.5) > 0.1

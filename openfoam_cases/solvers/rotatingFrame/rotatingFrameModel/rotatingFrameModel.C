@@ -518,7 +518,16 @@ bool Foam::rotatingFrameModel::read()
 {
     if (regIOobject::read())
     {
+        const formulationType before = formulation_;
         readCoeffs();
+        if (formulation_ != before)
+        {
+            // The solver has created the fields of one formulation
+            FatalIOErrorInFunction(*this)
+                << "Entry 'formulation' in " << name()
+                << " changed during the run; restart the solver"
+                << exit(FatalIOError);
+        }
         return true;
     }
 
