@@ -28,8 +28,9 @@ Checks, on the small verification meshes (openfoam_cases/verification/):
      a cylinder, u_theta(r, t) (Duhamel integral over the piecewise-linear
      Omega(t) table), and solid-body rotation Omega r at the end; the relative
      formulation on the same case too (it needs its Euler term for this).
-3. A malformed `formulation` entry, a force switch turned off and
-   `nonRotatingPatches` in the relative formulation stop with a FatalIOError
+3. A malformed `formulation` entry, a force switch turned off in the absolute
+   formulation, `nonRotatingPatches` in the relative formulation and a
+   `nonRotatingPatches` name that matches no patch stop with a FatalIOError
    naming the entry.
 """
 from __future__ import annotations
@@ -322,8 +323,10 @@ def test_spin_up_to_solid_body_rotation(tmp_path):
         ("formulation 3;\n", ["formulation"]),
         ("formulation absolute;\neulerForce off;\n", ["eulerForce"]),
         ("formulation relative;\nnonRotatingPatches (outer);\n", ["nonRotatingPatches"]),
+        ("formulation absolute;\nnonRotatingPatches (outr);\n", ["nonRotatingPatches", "outr", "matches no patch"]),
     ],
-    ids=["unknown-formulation", "number-formulation", "switch-off-in-absolute", "nonRotatingPatches-in-relative"],
+    ids=["unknown-formulation", "number-formulation", "switch-off-in-absolute", "nonRotatingPatches-in-relative",
+         "nonRotatingPatches-typo"],
 )
 def test_malformed_formulation_is_fatal(tmp_path, entries, names):
     case = make_case("closedCylinder", tmp_path / "case", closed_cylinder_subs(

@@ -75,7 +75,20 @@ void Foam::rotatingFrameModel::readCoeffs()
 void Foam::rotatingFrameModel::setPatchMotion()
 {
     const polyBoundaryMesh& patches = mesh_.boundaryMesh();
-    const labelHashSet fixedSet(patches.patchSet(nonRotatingPatches_));
+    const labelHashSet fixedSet(patches.patchSet(nonRotatingPatches_, false));
+
+    // A name that matches no patch would leave a wall turning unnoticed
+    // (MRFZone only warns)
+    for (const wordRe& key : nonRotatingPatches_)
+    {
+        if (patches.patchSet(wordRes(1, key), false).empty())
+        {
+            FatalIOErrorInFunction(*this)
+                << "Entry 'nonRotatingPatches' in " << name() << ": '"
+                << key << "' matches no patch (patches: "
+                << patches.names() << ')' << exit(FatalIOError);
+        }
+    }
 
     // As MRFZone::setMRFFaces with every cell in the zone: 1 included
     // (turns with the frame), 2 excluded (coupled or nonRotatingPatches),
