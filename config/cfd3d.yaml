@@ -8,15 +8,19 @@
 # revolutions: simulated time; the last average_revolutions are averaged, and the
 #   mean of the window before must agree to within drift_tol (relative |F|), else
 #   the case is 'unconverged'.
-# max_co: maximum Courant number (the time step adapts); PISO (1 outer corrector).
-# solver: pimpleFoam-MRF (stock pimpleFoam, MRF over the whole domain: absolute
-#   velocity in the rotating frame), SRFPimpleFoam (stock, relative velocity) or
-#   rotatingFramePimpleFoam (the project's, Omega(t) with the Euler term); the same
-#   equations at constant RPM.  The relative-velocity form drifts on these meshes
-#   (docs/cfd3d.md), so the absolute-velocity form is the default.
+# max_co: Courant number at the vehicle's smallest cells moving at Omega r_max; the
+#   absolute-velocity solvers take that as a fixed step (at most 1/40 revolution);
+#   PIMPLE with 2 outer correctors.
+# solver (per level, else the file's): rotatingFramePimpleFoam-absolute (the project's
+#   solver, openfoam_cases/solvers/, for the absolute velocity in the rotating frame:
+#   the discrete equations of pimpleFoam + MRF, byte-identical fields in
+#   tests/test_cfd3d.py, with Omega(t) possible), pimpleFoam-MRF (stock pimpleFoam, MRF
+#   over every cell), rotatingFramePimpleFoam (the project's, relative velocity, Omega(t)
+#   with the Euler term) or SRFPimpleFoam (stock, relative velocity); the same equations
+#   at constant RPM.  The relative-velocity forms drift on these meshes (docs/cfd3d.md).
 # pivot_r_m: spin axis through this reference-frame point instead of the CM; the
 #   flat-wing rotates about the samarai's CM axis (docs/cfd3d.md), not its own mid-span.
-solver: pimpleFoam-MRF
+solver: rotatingFramePimpleFoam-absolute
 fidelities:
   quick:            # a check that the whole chain works, on the tiny mesh (~2k cells): NOT resolved
     mesh: tiny
@@ -43,6 +47,7 @@ fidelities:
         feather_deg: 5
         rpm: [100, 200, 400, 700, 1000, 1500]
   coarse:           # a mesh check between quick and default: coarse mesh (~21k cells), a subset of states
+    solver: pimpleFoam-MRF   # what the shipped cfd3d_coarse table ran
     mesh: coarse
     revolutions: 6
     average_revolutions: 1
@@ -63,6 +68,7 @@ fidelities:
   default:          # real resolution (medium mesh, ~46k cells): the shipped comparison.  The
                     # state lists are the ones 2 shared cores can run in about 80 minutes
                     # (~700 CPU s per case); the paper level has the full sweeps.
+    solver: pimpleFoam-MRF   # what the shipped cfd3d_default table ran (same fields as the project's absolute form)
     mesh: medium
     revolutions: 8
     average_revolutions: 1

@@ -4,7 +4,7 @@
 
 rule cfd3d_case:
     input:
-        SOLVER_STAMP,
+        CFD3D_SOLVER_INPUT,
     output:
         f"{RES3D}/{{case3d}}/result.json",
     params:

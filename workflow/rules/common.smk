@@ -30,6 +30,10 @@ LEVEL2D = int(CFG2D["fidelity"][FID]["mesh_level"])
 
 CFG3D = _sweep3d.load_config(config["cfd3d_settings"])
 CASES3D = _sweep3d.expand_cases(CFG3D, FID)
+# 3-D cases wait for the project's solver build only when they run it (stock solvers come
+# with OpenFOAM), so a solver change does not make finished stock-solver cases stale.
+SOLVER3D = _sweep3d.fidelity_solver(CFG3D, FID)
+CFD3D_SOLVER_INPUT = [SOLVER_STAMP] if SOLVER3D in _sweep3d.PROJECT_SOLVERS else []
 MPI_NP = int(config["mpi_processes"][FID])
 FLIGHT_SET = config["flights"][FID]
 

@@ -75,6 +75,16 @@ def expand_cases(cfg: dict, fidelity: str) -> dict[str, tuple[str, dict]]:
     return out
 
 
+# the project's solver (openfoam_cases/solvers/); the others come with OpenFOAM
+PROJECT_SOLVERS = ("rotatingFramePimpleFoam", "rotatingFramePimpleFoam-absolute")
+
+
+def fidelity_solver(cfg: dict, fidelity: str) -> str:
+    """The 3-D solver id of a fidelity level: its own `solver`, else the file's `solver`."""
+    fid = fidelity_settings(cfg, fidelity)
+    return fid.get("solver", cfg.get("solver", "pimpleFoam-MRF"))
+
+
 def case_spec(cfg: dict, fidelity: str, case_id: str, nprocs: int | None = None,
               solver: str | None = None) -> tuple[str, case3d.CaseSpec]:
     cases = expand_cases(cfg, fidelity)
@@ -84,7 +94,7 @@ def case_spec(cfg: dict, fidelity: str, case_id: str, nprocs: int | None = None,
     sweep, params = cases[case_id]
     fid = fidelity_settings(cfg, fidelity)
     run = {k: fid[k] for k in RUN_KEYS if k in fid}
-    run["solver"] = solver or fid.get("solver", cfg.get("solver", "SRFPimpleFoam"))
+    run["solver"] = solver or fidelity_solver(cfg, fidelity)
     if nprocs is not None:
         run["nprocs"] = nprocs
     if params.get("pivot_r_m") is not None:
@@ -212,7 +222,7 @@ def collect(cfg: dict, fidelity: str, results: Path, out: Path, allow_missing: b
                            "unconverged": "ran to the end, drift above drift_tol (values kept, flagged)",
                            "failed": "crashed / diverged / stopped early: no values"},
         "settings": {**{k: v for k, v in fid.items() if k != "sweeps"},
-                     "solver": fid.get("solver", cfg.get("solver", "pimpleFoam-MRF"))},
+                     "solver": fidelity_solver(cfg, fidelity)},
         "solver_applications": sorted({r["solver"] for r in rows}),
         "mesh_cells": {r["case"]: r["cells"] for r in rows},
         "sweeps": fid.get("sweeps", {}),
