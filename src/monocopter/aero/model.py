@@ -113,6 +113,10 @@ class AeroModel:
         self.bound_influence_b = self._bound_influence() if self.wake is not None else None
         self._lifting_sets: dict[int, tuple] = {}
         self._bound_ll_matrix = None
+        # the bound-circulation iteration in one compiled call (bound_solver.py) when the lifting
+        # elements use one section table; False forces the numpy iteration (same results to round-off)
+        self.compiled_bound = True
+        self._bound_args = None
 
     # ---- helpers ------------------------------------------------------------------------------
     def _bound_influence(self):
@@ -199,6 +203,52 @@ class AeroModel:
         self.shedding = active
         G = np.where(active, self._gamma, 0.0)
 
+        table = self._bound_table() if self.compiled_bound else None
+        if table is not None:
+            G, err, self.lagged = self._iterate_bound_compiled(w0_b, flap, G, active, table, tol, max_iter)
+        else:
+            G, err = self._iterate_bound_python(w0_b, flap, G, active, tol, max_iter)
+        vb = np.einsum("ijk,j->ik", A, G)
+        self.bound_residual = float(err)
+        self._gamma = G
+        return w0_b + vb, vb, G
+
+    def _bound_table(self):
+        """(data, alpha0, h, flap_axis, logre_axis) of the lifting elements' section table if they all
+        use one TableSectionModel and none is disc-like, else None (the numpy iteration runs)."""
+        if self._bound_args is None:
+            from ..tables.evaluator import TableSectionModel
+            ll = self.lifting
+            models = {id(self.section_models[k]): self.section_models[k] for k in np.unique(self.elements.section[ll])}
+            m = next(iter(models.values())) if len(models) == 1 else None
+            ok = isinstance(m, TableSectionModel) and not np.any(self.elements.axisymmetric[ll])
+            self._bound_args = (m.data, m.alpha0, m.h, m.flap_axis, m.logre_axis) if ok else False
+        return self._bound_args or None
+
+    def _iterate_bound_compiled(self, w0_b, flap, G, active, table, tol, max_iter):
+        """_iterate_bound_python in one numba call (bound_solver.solve_bound_table).
+        Returns (Gamma (n_lifting,), residual [m^2/s], lagged (n_lifting,) bool)."""
+        from .bound_solver import solve_bound_table
+        ll, els = self.lifting, self.elements
+        if self._bound_ll_matrix is None:
+            nl = len(ll)
+            self._bound_ll_matrix = np.ascontiguousarray(self.bound_influence_b[ll].transpose(0, 2, 1).reshape(3 * nl, nl))
+            self._bound_geometry = tuple(np.ascontiguousarray(x) for x in (
+                self.bound_influence_b[ll], els.e_chord[ll], els.e_normal[ll], els.chord[ll], els.flap_gain[ll]))
+        A_ll, ec, en, chord, gain = self._bound_geometry
+        f = np.asarray(flap, float)
+        if f.ndim:
+            f = np.broadcast_to(f, (els.n,))[ll]
+        delta = np.ascontiguousarray(np.broadcast_to(gain * f, (len(ll),)), dtype=float)
+        return solve_bound_table(np.ascontiguousarray(G, dtype=float), np.ascontiguousarray(w0_b[ll]),
+                                 self._bound_ll_matrix, A_ll, active, ec, en, chord, delta, self.nu, *table,
+                                 float(tol), int(max_iter))
+
+    def _iterate_bound_python(self, w0_b, flap, G, active, tol, max_iter):
+        """The chord-Newton iteration of _solve_bound in numpy (any section models); the reference
+        of the compiled one (bound_solver.py).  Returns (Gamma (n_lifting,), residual [m^2/s])."""
+        A = self.bound_influence_b
+        ll = self.lifting
         nl = len(ll)
         A_ll = A[ll]
         # the iteration needs the bound rings' velocity at the lifting elements only: one (3 nl, nl)
@@ -258,10 +308,7 @@ class AeroModel:
         if np.any(lag):
             G = G.copy()
             G[lag] = sl[lag]
-        vb = np.einsum("ijk,j->ik", A, G)
-        self.bound_residual = float(err)
-        self._gamma = G
-        return w0_b + vb, vb, G
+        return G, err
 
     def _quasi_steady(self, v_cm_b, omega_b, flap, wind_b, n_iter=40):
         """Annular momentum (BEMT) inflow per lifting element, Glauert's formula for edgewise flow.
