@@ -39,71 +39,100 @@ _INV_4PI = 1.0 / (4.0 * np.pi)
 
 
 @njit(inline="always", fastmath=True)
-def _geometry(x, y, z, ax, ay, az, bx, by, bz, tiny):
+def _geometry(x, y, z, ax, ay, az, r0x, r0y, r0z, tiny):
     r1x = x - ax
     r1y = y - ay
     r1z = z - az
-    r2x = x - bx
-    r2y = y - by
-    r2z = z - bz
-    r0x = bx - ax
-    r0y = by - ay
-    r0z = bz - az
+    # r2 = p - b = r1 - r0 (exactly 0 when p is the end node b: the same rounded difference)
+    r2x = r1x - r0x
+    r2y = r1y - r0y
+    r2z = r1z - r0z
     cx = r1y * r2z - r1z * r2y
     cy = r1z * r2x - r1x * r2z
     cz = r1x * r2y - r1y * r2x
     c2 = cx * cx + cy * cy + cz * cz
-    r02 = r0x * r0x + r0y * r0y + r0z * r0z
     n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z) + tiny
     n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z) + tiny
     dot = (r0x * r1x + r0y * r1y + r0z * r1z) / n1 - (r0x * r2x + r0y * r2y + r0z * r2z) / n2
-    return cx, cy, cz, c2, r02, dot
+    return cx, cy, cz, c2, dot
 
 
 @njit(inline="always", fastmath=True)
-def _point_velocity(x, y, z, ax, ay, az, bx, by, bz, gamma, rc, model, tiny, lo_alpha, line_eps):
-    """Velocity at one point (x, y, z) induced by all segments, times 4 pi.  One inner loop per
-    core model so that each vectorises."""
+def _point_velocity(x, y, z, ax, ay, az, r0x, r0y, r0z, gamma, q1, q2, model, tiny, lo_alpha):
+    """Velocity at one point (x, y, z) induced by all segments, times 4 pi.  q1, q2: the per-segment
+    core terms of _segment_terms.  One inner loop per core model so that each vectorises."""
     n = ax.shape[0]
     ux = tiny - tiny
     uy = tiny - tiny
     uz = tiny - tiny
     if model == 1:
         for j in range(n):
-            cx, cy, cz, c2, r02, dot = _geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], tiny)
-            # h^2 = c2/r02, so K/c2 = 1/(r02 sqrt(rc^4 + h^4)) = 1/sqrt(r02^2 rc^4 + c2^2)
-            rc2 = rc[j] * rc[j]
-            f = gamma[j] * dot / np.sqrt(r02 * r02 * rc2 * rc2 + c2 * c2 + tiny)
+            cx, cy, cz, c2, dot = _geometry(x, y, z, ax[j], ay[j], az[j], r0x[j], r0y[j], r0z[j], tiny)
+            # h^2 = c2/r02, so K/c2 = 1/(r02 sqrt(rc^4 + h^4)) = 1/sqrt(r02^2 rc^4 + c2^2), q1 = r02^2 rc^4
+            f = gamma[j] * dot / np.sqrt(q1[j] + c2 * c2 + tiny)
             ux += f * cx
             uy += f * cy
             uz += f * cz
     elif model == 2:
         for j in range(n):
-            cx, cy, cz, c2, r02, dot = _geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], tiny)
-            h2 = c2 / (r02 + tiny)
-            rc2 = rc[j] * rc[j] + tiny
-            f = gamma[j] * dot * (1 - np.exp(-lo_alpha * h2 / rc2)) / (c2 + tiny)
+            cx, cy, cz, c2, dot = _geometry(x, y, z, ax[j], ay[j], az[j], r0x[j], r0y[j], r0z[j], tiny)
+            h2 = c2 / q1[j]               # q1 = r02 + tiny, q2 = rc^2 + tiny
+            f = gamma[j] * dot * (1 - np.exp(-lo_alpha * h2 / q2[j])) / (c2 + tiny)
             ux += f * cx
             uy += f * cy
             uz += f * cz
     else:
         for j in range(n):
-            cx, cy, cz, c2, r02, dot = _geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], tiny)
-            f = gamma[j] * dot / c2 if c2 > line_eps * r02 else tiny - tiny
+            cx, cy, cz, c2, dot = _geometry(x, y, z, ax[j], ay[j], az[j], r0x[j], r0y[j], r0z[j], tiny)
+            f = gamma[j] * dot / c2 if c2 > q1[j] else tiny - tiny   # q1 = line_eps r02
             ux += f * cx
             uy += f * cy
             uz += f * cz
     return ux, uy, uz
 
 
+@njit(cache=True)
+def _segment_terms(a, b, gamma, rc, origin, model, tiny, line_eps, proto):
+    """Structure-of-arrays segment data in the kernel precision (proto's dtype), coordinates relative
+    to origin: start (3, N), r0 = end - start (3, N), gamma, and the point-independent core terms
+    q1, q2 (see _point_velocity), so the inner loop does not recompute them for every point."""
+    n = a.shape[0]
+    s = np.empty((3, n), proto.dtype)
+    r0 = np.empty((3, n), proto.dtype)
+    g = np.empty(n, proto.dtype)
+    q1 = np.empty(n, proto.dtype)
+    q2 = np.empty(n, proto.dtype)
+    e = np.empty(3, proto.dtype)
+    rcj = np.empty(1, proto.dtype)
+    for j in range(n):
+        for k in range(3):
+            s[k, j] = a[j, k] - origin[k]
+            e[k] = b[j, k] - origin[k]
+            r0[k, j] = e[k] - s[k, j]
+        g[j] = gamma[j]
+        r02 = r0[0, j] * r0[0, j] + r0[1, j] * r0[1, j] + r0[2, j] * r0[2, j]
+        rcj[0] = rc[j]            # the core radius in the kernel precision
+        rc2 = rcj[0] * rcj[0]
+        if model == 1:
+            q1[j] = r02 * r02 * rc2 * rc2
+            q2[j] = 0
+        elif model == 2:
+            q1[j] = r02 + tiny
+            q2[j] = rc2 + tiny
+        else:
+            q1[j] = line_eps * r02
+            q2[j] = 0
+    return s, r0, g, q1, q2
+
+
 @njit(parallel=True, fastmath=True, cache=True)
-def _induced(px, py, pz, ax, ay, az, bx, by, bz, gamma, rc, model, tiny, lo_alpha, line_eps, out):
+def _induced(px, py, pz, ax, ay, az, r0x, r0y, r0z, gamma, q1, q2, model, tiny, lo_alpha, out):
     """Core loop on structure-of-arrays input (all float32 or all float64, so that the arithmetic
-    stays in one precision); out (M, 3) float64 is overwritten.  tiny, lo_alpha and line_eps are
-    passed in the input precision.  Points in parallel."""
+    stays in one precision; segments from _segment_terms); out (M, 3) float64 is overwritten.
+    tiny and lo_alpha are passed in the input precision.  Points in parallel."""
     for i in prange(px.shape[0]):
-        ux, uy, uz = _point_velocity(px[i], py[i], pz[i], ax, ay, az, bx, by, bz, gamma, rc, model, tiny,
-                                     lo_alpha, line_eps)
+        ux, uy, uz = _point_velocity(px[i], py[i], pz[i], ax, ay, az, r0x, r0y, r0z, gamma, q1, q2, model, tiny,
+                                     lo_alpha)
         out[i, 0] = ux * _INV_4PI
         out[i, 1] = uy * _INV_4PI
         out[i, 2] = uz * _INV_4PI
@@ -155,6 +184,7 @@ class _ThreadChooser:
 _choosers: dict[tuple, _ThreadChooser] = {}   # per (core model, precision)
 
 _TINY = {np.float64: 1e-300, np.float32: 1e-30}
+_PROTO = {np.float64: np.zeros(0, np.float64), np.float32: np.zeros(0, np.float32)}
 
 
 def induced_velocity(points, seg_start, seg_end, gamma, core_radius, core_model="vatistas", precision="float64"):
@@ -175,19 +205,21 @@ def induced_velocity(points, seg_start, seg_end, gamma, core_radius, core_model=
     if pts.shape[0] == 0 or n == 0:
         return out
     origin = pts[0].copy() if dtype is np.float32 else np.zeros(3)
-    soa = lambda v: np.ascontiguousarray((v - origin).T, dtype=dtype)  # noqa: E731
-    p, a, b = soa(pts), soa(a), soa(b)
-    g = np.ascontiguousarray(np.broadcast_to(np.asarray(gamma, dtype=dtype), (n,)))
-    rc = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, dtype=dtype), (n,)))
+    p = np.ascontiguousarray((pts - origin).T, dtype=dtype)
+    g = np.ascontiguousarray(np.broadcast_to(np.asarray(gamma, dtype=np.float64), (n,)))
+    rc = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, dtype=np.float64), (n,)))
     model = CORE_MODELS[core_model] if isinstance(core_model, str) else int(core_model)
+    tiny = dtype(_TINY[dtype])
+    s, r0, g, q1, q2 = _segment_terms(a, b, g, rc, origin, model, tiny, dtype(1e-20 if dtype is np.float64 else 1e-12),
+                                      _PROTO[dtype])
     big = pts.shape[0] >= SERIAL_MAX_POINTS
     chooser = _choosers.setdefault((model, precision), _ThreadChooser()) if big else None
     previous = numba.get_num_threads()
     threads = chooser.pick(previous) if big else 1
     numba.set_num_threads(threads)
     t0 = time.perf_counter()
-    _induced(p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], g, rc, model,
-              dtype(_TINY[dtype]), dtype(LAMB_OSEEN_ALPHA), dtype(1e-20 if dtype is np.float64 else 1e-12), out)
+    _induced(p[0], p[1], p[2], s[0], s[1], s[2], r0[0], r0[1], r0[2], g, q1, q2, model, tiny, dtype(LAMB_OSEEN_ALPHA),
+             out)
     if big:
         chooser.record(threads, time.perf_counter() - t0, pts.shape[0] * n)
     numba.set_num_threads(previous)
