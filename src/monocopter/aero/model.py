@@ -383,9 +383,7 @@ class AeroModel:
     def _wake_segments(self, te_i):
         """The shed wake's net segments at time self.t without those of zero circulation (trailed
         between equal rings, non-shedding elements: they induce exactly nothing)."""
-        seg = self.wake.segments(self.t, te_i)
-        nz = seg[2] != 0
-        return tuple(x[nz] for x in seg)
+        return self.wake.segments(self.t, te_i, drop_zero=True)
 
     def _free_wake_velocity(self, position_i, C_ib, wind_i, extra_points_i=None):
         """Wake-induced velocity (without the bound rings) at the elements (body frame) and at

@@ -27,9 +27,63 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from .biot_savart import CORE_MODELS, LAMB_OSEEN_ALPHA
 from .elements import ElementSet
+
+
+@njit(cache=True)
+def _near_lattice(t, te, rows_free, gamma, birth, left, right, elem_left, elem_right, drop_zero):
+    """The near wake's net segments in FreeWake.segments' order (spanwise rows 0..K, then trailed
+    rows 0..K-1), optionally without those of zero circulation: (start, end, gamma, age [s])."""
+    k, nn = rows_free.shape[0], rows_free.shape[1]
+    ne = left.shape[0]
+    cap = (k + 1) * ne + k * nn
+    a = np.empty((cap, 3))
+    b = np.empty((cap, 3))
+    g = np.empty(cap)
+    age = np.empty(cap)
+    c = 0
+    for r in range(k + 1):
+        br = t if r == 0 else birth[r - 1]
+        for e in range(ne):
+            gv = (gamma[r, e] if r < k else 0.0) - (gamma[r - 1, e] if r > 0 else 0.0)
+            if drop_zero and gv == 0.0:
+                continue
+            for x in range(3):
+                a[c, x] = te[left[e], x] if r == 0 else rows_free[r - 1, left[e], x]
+                b[c, x] = te[right[e], x] if r == 0 else rows_free[r - 1, right[e], x]
+            g[c] = gv
+            age[c] = t - br
+            c += 1
+    for r in range(k):
+        b0 = t if r == 0 else birth[r - 1]
+        mid = t - 0.5 * (birth[r] + b0)
+        for j in range(nn):
+            gl = gamma[r, elem_left[j]] if elem_left[j] >= 0 else 0.0
+            gr = gamma[r, elem_right[j]] if elem_right[j] >= 0 else 0.0
+            gv = gl - gr
+            if drop_zero and gv == 0.0:
+                continue
+            for x in range(3):
+                a[c, x] = te[j, x] if r == 0 else rows_free[r - 1, j, x]
+                b[c, x] = rows_free[r, j, x]
+            g[c] = gv
+            age[c] = mid
+            c += 1
+    return a[:c], b[:c], g[:c], age[:c]
+
+
+@njit(cache=True)
+def _core_radius(gamma, age, rc0, a1, nu):
+    """rc = sqrt(rc0^2 + 4 * 1.25643 * (1 + a1 |Gamma| / nu) * nu * age) [m] (Squire / Bhagwat & Leishman)."""
+    out = np.empty(gamma.shape[0])
+    k = 4.0 * LAMB_OSEEN_ALPHA
+    for i in range(gamma.shape[0]):
+        delta = 1.0 + a1 * abs(gamma[i]) / nu
+        out[i] = np.sqrt(rc0 ** 2 + k * delta * nu * max(age[i], 0.0))
+    return out
 
 
 @dataclass
@@ -113,9 +167,24 @@ class FreeWake:
         delta = 1.0 + self.s.squire_a1 * np.abs(gamma) / self.nu
         return np.sqrt(self.rc0 ** 2 + 4.0 * LAMB_OSEEN_ALPHA * delta * self.nu * np.maximum(age, 0.0))
 
-    def segments(self, t: float, te_nodes_i: np.ndarray):
+    def segments(self, t: float, te_nodes_i: np.ndarray, drop_zero: bool = False):
         """Net segments (start (N,3), end (N,3), gamma (N,), core radius (N,)) of the shed wake,
-        without the bound rings; te_nodes_i: current trailing-edge nodes, inertial [m]."""
+        without the bound rings; te_nodes_i: current trailing-edge nodes, inertial [m].  drop_zero:
+        without the segments of zero net circulation (they induce exactly nothing)."""
+        if not len(self.far_gamma) and len(self.near_gamma):   # the usual case, compiled: same arithmetic
+            a, b, g, age = _near_lattice(float(t), np.ascontiguousarray(te_nodes_i, dtype=float), self.near_nodes,
+                                         self.near_gamma, self.near_birth, self.left, self.right, self.elem_left,
+                                         self.elem_right, drop_zero)
+            rc = np.full_like(g, self.rc0) if not self.s.core_growth else _core_radius(
+                g, age, float(self.rc0), float(self.s.squire_a1), float(self.nu))
+            return a, b, g, rc
+        a, b, g, rc = self._segments_numpy(t, te_nodes_i)
+        if drop_zero:
+            nz = g != 0
+            a, b, g, rc = a[nz], b[nz], g[nz], rc[nz]
+        return a, b, g, rc
+
+    def _segments_numpy(self, t: float, te_nodes_i: np.ndarray):
         parts = []
         if len(self.near_gamma):
             rows = np.concatenate([te_nodes_i[None], self.near_nodes])       # (K+1, Nn, 3)
