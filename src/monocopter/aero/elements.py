@@ -25,9 +25,11 @@ pitching moment cm q c^2 dy about +e_span (nose-up positive).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from ..frames import rot_x, rot_y, rot_z
 from ..vehicle.mass import mass_properties
@@ -252,18 +254,80 @@ def element_frames(els: ElementSet, w_b: np.ndarray):
     return ec, es, en, ref
 
 
+@njit(cache=True)
+def _section_kinematics(w, e_chord, e_span, e_normal, r_b, chord, axisym, nu):
+    """element_frames and the section-plane flow of section_loads in one compiled pass:
+    (e_chord, e_span, ref, u, wz, speed, alpha, re) per element."""
+    n = w.shape[0]
+    ec = e_chord.copy()
+    es = e_span.copy()
+    ref = r_b.copy()
+    u = np.empty(n)
+    wz = np.empty(n)
+    speed = np.empty(n)
+    alpha = np.empty(n)
+    re = np.empty(n)
+    for i in range(n):
+        en = e_normal[i]
+        if axisym[i]:
+            d = w[i, 0] * en[0] + w[i, 1] * en[1] + w[i, 2] * en[2]
+            wn = np.empty(3)
+            for k in range(3):
+                wn[k] = w[i, k] - d * en[k]
+            norm = math.sqrt(wn[0] * wn[0] + wn[1] * wn[1] + wn[2] * wn[2])
+            if norm > 1e-9:
+                for k in range(3):
+                    ec[i, k] = wn[k] / norm
+            es[i, 0] = en[1] * ec[i, 2] - en[2] * ec[i, 1]
+            es[i, 1] = en[2] * ec[i, 0] - en[0] * ec[i, 2]
+            es[i, 2] = en[0] * ec[i, 1] - en[1] * ec[i, 0]
+            # reference at the quarter 'chord' of the disc seen by the flow (centre - R/2 along the flow)
+            for k in range(3):
+                ref[i, k] = r_b[i, k] - 0.25 * chord[i] * ec[i, k]
+        u[i] = w[i, 0] * ec[i, 0] + w[i, 1] * ec[i, 1] + w[i, 2] * ec[i, 2]
+        wz[i] = w[i, 0] * en[0] + w[i, 1] * en[1] + w[i, 2] * en[2]
+        speed[i] = math.hypot(u[i], wz[i])
+        alpha[i] = math.atan2(wz[i], u[i])
+        re[i] = speed[i] * chord[i] / nu
+    return ec, es, ref, u, wz, speed, alpha, re
+
+
+@njit(cache=True)
+def _section_forces(u, wz, speed, ec, es, en, cl, cd, cm, area, chord, rho):
+    """Element force (n, 3) [N], pitching moment (n, 3) [N m] and bound circulation (n,) of section_loads."""
+    n = u.shape[0]
+    force = np.empty((n, 3))
+    moment = np.empty((n, 3))
+    gamma = np.empty(n)
+    for i in range(n):
+        safe = speed[i] if speed[i] > 0 else 1.0
+        wh = np.empty(3)
+        for k in range(3):
+            wh[k] = (u[i] * ec[i, k] + wz[i] * en[i, k]) / safe
+        lx = wh[1] * es[i, 2] - wh[2] * es[i, 1]
+        ly = wh[2] * es[i, 0] - wh[0] * es[i, 2]
+        lz = wh[0] * es[i, 1] - wh[1] * es[i, 0]
+        q_area = 0.5 * rho * speed[i] ** 2 * area[i]
+        force[i, 0] = q_area * (cl[i] * lx + cd[i] * wh[0])
+        force[i, 1] = q_area * (cl[i] * ly + cd[i] * wh[1])
+        force[i, 2] = q_area * (cl[i] * lz + cd[i] * wh[2])
+        mq = q_area * chord[i] * cm[i]
+        for k in range(3):
+            moment[i, k] = mq * es[i, k]
+        gamma[i] = 0.5 * speed[i] * chord[i] * cl[i]
+    return force, moment, gamma
+
+
 def section_loads(els: ElementSet, w_b: np.ndarray, flap, models, rho: float, nu: float) -> SectionLoads:
     """Section loads from the relative air velocity w_b (n, 3) [m/s] at each element (body frame).
 
     flap: scalar or (n,) [rad], applied through els.flap_gain; models: list of SectionModel in the
-    order of els.section_names.
+    order of els.section_names.  The geometry and force arithmetic run compiled around the section
+    models' coefficients() calls (same formulas as element_frames; equal to round-off).
     """
-    ec, es, en, ref = element_frames(els, w_b)
-    u = np.sum(w_b * ec, axis=1)
-    wz = np.sum(w_b * en, axis=1)
-    speed = np.hypot(u, wz)
-    alpha = np.arctan2(wz, u)
-    re = speed * els.chord / nu
+    w_b = np.ascontiguousarray(w_b, dtype=float)
+    ec, es, ref, u, wz, speed, alpha, re = _section_kinematics(w_b, els.e_chord, els.e_span, els.e_normal, els.r_b,
+                                                               els.chord, els.axisymmetric, float(nu))
     delta = els.flap_gain * np.broadcast_to(np.asarray(flap, float), (els.n,))
     if len(models) == 1:
         cl, cd, cm = (np.broadcast_to(x, (els.n,)) for x in models[0].coefficients(alpha, delta, re))
@@ -276,13 +340,9 @@ def section_loads(els: ElementSet, w_b: np.ndarray, flap, models, rho: float, nu
             if np.any(m):
                 cl[m], cd[m], cm[m] = (np.broadcast_to(x, (int(m.sum()),)) for x in
                                        model.coefficients(alpha[m], delta[m], re[m]))
-    safe = np.where(speed > 0, speed, 1.0)
-    w_hat = (u[:, None] * ec + wz[:, None] * en) / safe[:, None]
-    lift_dir = cross(w_hat, es)
-    q_area = 0.5 * rho * speed ** 2 * els.area
-    force = q_area[:, None] * (cl[:, None] * lift_dir + cd[:, None] * w_hat)
-    moment = (q_area * els.chord * cm)[:, None] * es
-    gamma = 0.5 * speed * els.chord * cl
+    c = lambda x: np.ascontiguousarray(x, dtype=float)  # noqa: E731
+    force, moment, gamma = _section_forces(u, wz, speed, ec, es, els.e_normal, c(cl), c(cd), c(cm), els.area,
+                                           els.chord, float(rho))
     return SectionLoads(alpha, re, speed, cl, cd, cm, gamma, force, moment, ref)
 
 
