@@ -55,6 +55,23 @@ def flight_rhs(y, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, part_J, a
     body = [mass]; prop = [px, py, pz, ax, ay, az, spin, k_T, k_Q, I_r, has_prop];
     part = [m_p, hx, hy, hz, ax, ay, az, cx, cy, cz, has_part]; part_J = flap inertia about its CM;
     act = [omega_n, zeta, motor_tau, max_flap]."""
+    q = y[6:10]
+    v = y[3:6]
+    om = y[10:13]
+    C = _quat_matrix(q)
+    d = y[13]
+    wind_b = C.T @ wind_i
+    Fa, Ma, vi, sl = uniform_inflow_loads(v, om, d, wind_b, r_b, e_c, e_s, e_n, chord, area, section, flap_gain,
+                                          axisym, lifting, rho, nu, table, grid, disc_area, guess[0], guess[1])
+    dy = rigid_rhs(y, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
+    return dy, Fa, Ma, np.array([vi, sl])
+
+
+@nb.njit(cache=True)
+def rigid_rhs(y, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act):
+    """dy/dt (16,) for given aerodynamic force Fa [N] and moment Ma [N m about the CM] (body axes):
+    rigid body, propeller, flap actuator and motor, the flap's morphing terms (Simulation.rhs;
+    parameters as in flight_rhs)."""
     m = body[0]
     q = y[6:10]
     v = y[3:6]
@@ -64,9 +81,6 @@ def flight_rhs(y, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, part_J, a
     cmd = min(max(flap_cmd, -act[3]), act[3])
     ddd = act[0] * act[0] * (cmd - d) - 2.0 * act[1] * act[0] * dd
     wdot = (prop_cmd - w) / act[2]
-    wind_b = C.T @ wind_i
-    Fa, Ma, vi, sl = uniform_inflow_loads(v, om, d, wind_b, r_b, e_c, e_s, e_n, chord, area, section, flap_gain,
-                                          axisym, lifting, rho, nu, table, grid, disc_area, guess[0], guess[1])
     F = Fa.copy()
     M = Ma.copy()
     if prop[10] > 0:
@@ -140,7 +154,7 @@ def flight_rhs(y, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, part_J, a
     dy[13] = dd
     dy[14] = ddd
     dy[15] = wdot
-    return dy, Fa, Ma, np.array([vi, sl])
+    return dy
 
 
 @nb.njit(cache=True)
@@ -170,6 +184,24 @@ def rk4_flight_step(y, dt, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, 
     return yn, F1, M1, vi
 
 
+@nb.njit(cache=True)
+def rk4_held_step(y, dt, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act):
+    """One RK4 step with the aerodynamic loads Fa, Ma held over the step (the free wake's flight
+    loop, Simulation.run); flap hard stop and quaternion normalisation as in rk4_flight_step."""
+    k1 = rigid_rhs(y, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
+    k2 = rigid_rhs(y + 0.5 * dt * k1, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
+    k3 = rigid_rhs(y + 0.5 * dt * k2, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
+    k4 = rigid_rhs(y + dt * k3, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
+    yn = y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    if act[3] > 0 and abs(yn[13]) > act[3]:      # flap hard stop
+        yn[13] = act[3] if yn[13] > 0 else -act[3]
+        yn[14] = 0.0
+    n = np.sqrt(yn[6] ** 2 + yn[7] ** 2 + yn[8] ** 2 + yn[9] ** 2)
+    if n > 0 and np.isfinite(n):
+        yn[6:10] = yn[6:10] / n
+    return yn
+
+
 class CompiledFlight:
     """Packs a Simulation's parameters for rk4_flight_step."""
 
@@ -190,7 +222,7 @@ class CompiledFlight:
         self.act = np.array([2 * np.pi * s.actuator_frequency, s.actuator_damping, s.motor_time_constant, sim.max_flap])
         self.wind_i = np.zeros(3) if s.wind_i is None else np.asarray(s.wind_i, float)
         self.aero = a
-        self.v = np.array([a._v, a._slope])
+        self.v = np.array([a._v, a._slope]) if hasattr(a, "_slope") else np.zeros(2)
 
     def segment(self, y, t, dt, n, kind, ctrl, max_rate, max_speed):
         """run_segment with this flight's parameters: (y, t, rows (k, 31), status)."""
@@ -203,6 +235,11 @@ class CompiledFlight:
         if np.isfinite(vi[0]):
             self.v = vi
         return y, t, rows[:k], status
+
+    def step_held(self, y, dt, flap_cmd, prop_cmd, Fa, Ma):
+        """rk4_held_step with this flight's parameters (aerodynamic loads Fa [N], Ma [N m] held)."""
+        return rk4_held_step(y, dt, float(flap_cmd), float(prop_cmd), np.asarray(Fa, float), np.asarray(Ma, float),
+                             self.body, self.J, self.J_inv, self.g_i, self.prop, self.part, self.part_J, self.act)
 
     def step(self, y, dt, flap_cmd, prop_cmd):
         a = self.aero

@@ -189,6 +189,16 @@ class Simulation:
             self._compiled_flight = CompiledFlight(self)
         return self._compiled_flight
 
+    def _held_stepper(self):
+        """The compiled RK4 step with held aerodynamic loads (compiled.rk4_held_step) for the free
+        wake's loop: the same equations as rhs() (tests/test_scenarios.py)."""
+        if not self.s.compiled:
+            return None
+        if getattr(self, "_held_flight", None) is None:
+            from .compiled import CompiledFlight
+            self._held_flight = CompiledFlight(self)
+        return self._held_flight
+
     def _run_segments(self, compiled, spec, n, bar):
         """The whole loop in compiled code (controllers with compiled_spec), in chunks for the
         progress bar; same steps, commands and rows as the per-step loop."""
@@ -228,6 +238,7 @@ class Simulation:
         if spec is not None and self.s.segments:
             self._run_segments(compiled, spec(self.trim_prop_speed), n, bar)
             n = 0
+        held = self._held_stepper() if self.free_wake else None
         for k in range(n):
             t, y = self.t, self.y
             self._cmd = self.controller.command(self._context(t, y))
@@ -245,6 +256,16 @@ class Simulation:
                 C = quat_to_matrix(y[State.Q] / np.linalg.norm(y[State.Q]))
                 L = self.aero.step(t, dt, y[State.R], C, y[State.V], y[State.W], y[I_FLAP], self.s.wind_i)
                 self._held_loads = (np.asarray(L.force_b, float), np.asarray(L.moment_b, float))
+                if held is not None:   # the loads are held over the step: the rigid-body RK4 compiled
+                    y = held.step_held(y, dt, self._cmd[0], self._cmd[1], *self._held_loads)
+                    self.t, self.y = t + dt, y
+                    self._check(self.t, y)
+                    if (k + 1) % self.s.record_every == 0 or k == n - 1:
+                        self._last_loads = self._held_loads
+                        self._record(self.t, y)
+                    if bar is not None:
+                        bar.update(k + 1)
+                    continue
             k1 = self.rhs(t, y)
             loads1 = self._last_loads
             k2 = self.rhs(t + 0.5 * dt, y + 0.5 * dt * k1)
