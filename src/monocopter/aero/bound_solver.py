@@ -167,3 +167,38 @@ def solve_bound_table(G0, w0, A_mat, A_ll, active, e_chord, e_normal, chord, del
         if lag[i]:
             G[i] = sl[i]
     return G, err, lag
+
+
+@njit(cache=True)
+def solve_bound_step(w0_b, lifting, gamma_prev, min_speed_fraction, A, A_mat, A_ll, e_chord, e_normal, chord, delta,
+                     nu, data, alpha0, h, flap_axis, logre_axis, tol, max_iter):
+    """model.AeroModel._solve_bound in one call: the shedding (active) elements, solve_bound_table from
+    the previous Gamma, and the bound rings' velocity at all elements.  w0_b (n, 3) [m/s] air velocity
+    without the bound rings at all elements; A (n, nl, 3) the bound-ring influence; e_chord .. delta
+    of the lifting elements.  Returns (W (n, 3), bound-ring velocity (n, 3), Gamma (nl,), residual,
+    lagged (nl,), active (nl,))."""
+    n, nl = w0_b.shape[0], lifting.shape[0]
+    w0 = np.empty((nl, 3))
+    u = np.empty(nl)
+    speed = np.empty(nl)
+    for i in range(nl):
+        for k in range(3):
+            w0[i, k] = w0_b[lifting[i], k]
+        u[i] = w0[i, 0] * e_chord[i, 0] + w0[i, 1] * e_chord[i, 1] + w0[i, 2] * e_chord[i, 2]
+        wz = w0[i, 0] * e_normal[i, 0] + w0[i, 1] * e_normal[i, 1] + w0[i, 2] * e_normal[i, 2]
+        speed[i] = math.hypot(u[i], wz)
+    # reversed-flow or nearly resting elements carry no bound vortex (model.py)
+    limit = min_speed_fraction * max(speed.max(), 1e-12)
+    active = np.empty(nl, np.bool_)
+    G0 = np.empty(nl)
+    for i in range(nl):
+        active[i] = u[i] > 0 and speed[i] > limit
+        G0[i] = gamma_prev[i] if active[i] else 0.0
+    G, err, lag = solve_bound_table(G0, w0, A_mat, A_ll, active, e_chord, e_normal, chord, delta, nu, data, alpha0,
+                                    h, flap_axis, logre_axis, tol, max_iter)
+    vb = np.zeros((n, 3))
+    for i in range(n):
+        for j in range(nl):
+            for k in range(3):
+                vb[i, k] += A[i, j, k] * G[j]
+    return w0_b + vb, vb, G, err, lag, active

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..sections.analytic import analytic_section, disc_plate
 from ..sections.base import SectionModel
@@ -63,6 +64,56 @@ def default_section_models(els: ElementSet, vehicle: Vehicle | None) -> dict[str
             table = section_model(name)
             out[name] = table if table is not None else analytic_section(name, frac)
     return out
+
+
+@njit(cache=True)
+def _wake_and_bound_segments(sa, sb, sg, src, qc_i, te_i, left, right, gamma, rc_bound, rc0, position_i, C_ib,
+                             v_cm_b, omega_b, dt):
+    """The segments the free points see: the wake's (sa, sb, sg, src) followed by the bound rings'
+    with nonzero circulation (FreeWake.bound_segments order: qc edge, outboard, te edge, inboard),
+    each bound core max(rc_bound, rc0, half the distance its midpoint travels in dt) [m]."""
+    nw = sa.shape[0]
+    nl = left.shape[0]
+    nz = 0
+    for e in range(nl):
+        if gamma[e] != 0:
+            nz += 1
+    n = nw + 4 * nz
+    a = np.empty((n, 3))
+    b = np.empty((n, 3))
+    g = np.empty(n)
+    rc = np.empty(n)
+    a[:nw] = sa
+    b[:nw] = sb
+    g[:nw] = sg
+    rc[:nw] = src
+    c = nw
+    for side in range(4):
+        for e in range(nl):
+            if gamma[e] == 0:
+                continue
+            for k in range(3):
+                if side == 0:
+                    a[c, k], b[c, k] = qc_i[left[e], k], qc_i[right[e], k]
+                elif side == 1:
+                    a[c, k], b[c, k] = qc_i[right[e], k], te_i[right[e], k]
+                elif side == 2:
+                    a[c, k], b[c, k] = te_i[right[e], k], te_i[left[e], k]
+                else:
+                    a[c, k], b[c, k] = te_i[left[e], k], qc_i[left[e], k]
+            m = np.empty(3)
+            for j in range(3):
+                m[j] = 0.0
+                for k in range(3):
+                    m[j] += 0.5 * (a[c, k] + b[c, k] - 2 * position_i[k]) * C_ib[k, j]
+            vx = v_cm_b[0] + (omega_b[1] * m[2] - omega_b[2] * m[1])
+            vy = v_cm_b[1] + (omega_b[2] * m[0] - omega_b[0] * m[2])
+            vz = v_cm_b[2] + (omega_b[0] * m[1] - omega_b[1] * m[0])
+            travel = np.sqrt(vx * vx + vy * vy + vz * vz)
+            g[c] = gamma[e]
+            rc[c] = max(max(rc_bound, rc0), 0.5 * travel * dt)
+            c += 1
+    return a, b, g, rc
 
 
 def rotation_about(axis_unit, angle):
@@ -117,6 +168,7 @@ class AeroModel:
         # elements use one section table; False forces the numpy iteration (same results to round-off)
         self.compiled_bound = True
         self._bound_args = None
+        self._bound_geometry = None
 
     # ---- helpers ------------------------------------------------------------------------------
     def _bound_influence(self):
@@ -197,17 +249,19 @@ class AeroModel:
         # nearly at rest carry their 2-D load but no bound vortex: their 'trailing edge' wake would
         # be shed ahead of them and run over at once.  Their rings get zero strength, so the
         # vortex lattice stays closed.
+        table = self._bound_table() if self.compiled_bound else None
+        if table is not None:
+            w, vb, G, err, self.lagged, self.shedding = self._solve_bound_compiled(w0_b, flap, table, tol, max_iter)
+            self.bound_residual = float(err)
+            self._gamma = G
+            return w, vb, G
         u = np.sum(w0_b[ll] * els.e_chord[ll], axis=1)
         speed = np.hypot(u, np.sum(w0_b[ll] * els.e_normal[ll], axis=1))
         active = (u > 0) & (speed > self.settings.min_speed_fraction * max(speed.max(), 1e-12))
         self.shedding = active
         G = np.where(active, self._gamma, 0.0)
 
-        table = self._bound_table() if self.compiled_bound else None
-        if table is not None:
-            G, err, self.lagged = self._iterate_bound_compiled(w0_b, flap, G, active, table, tol, max_iter)
-        else:
-            G, err = self._iterate_bound_python(w0_b, flap, G, active, tol, max_iter)
+        G, err = self._iterate_bound_python(w0_b, flap, G, active, tol, max_iter)
         vb = np.einsum("ijk,j->ik", A, G)
         self.bound_residual = float(err)
         self._gamma = G
@@ -225,24 +279,26 @@ class AeroModel:
             self._bound_args = (m.data, m.alpha0, m.h, m.flap_axis, m.logre_axis) if ok else False
         return self._bound_args or None
 
-    def _iterate_bound_compiled(self, w0_b, flap, G, active, table, tol, max_iter):
-        """_iterate_bound_python in one numba call (bound_solver.solve_bound_table).
-        Returns (Gamma (n_lifting,), residual [m^2/s], lagged (n_lifting,) bool)."""
-        from .bound_solver import solve_bound_table
+    def _solve_bound_compiled(self, w0_b, flap, table, tol, max_iter):
+        """_solve_bound in one numba call (bound_solver.solve_bound_step, the same operations as the
+        numpy path).  Returns (W, bound-ring velocity, Gamma, residual, lagged, shedding)."""
+        from .bound_solver import solve_bound_step
         ll, els = self.lifting, self.elements
         if self._bound_ll_matrix is None:
             nl = len(ll)
             self._bound_ll_matrix = np.ascontiguousarray(self.bound_influence_b[ll].transpose(0, 2, 1).reshape(3 * nl, nl))
+        if self._bound_geometry is None:
             self._bound_geometry = tuple(np.ascontiguousarray(x) for x in (
-                self.bound_influence_b[ll], els.e_chord[ll], els.e_normal[ll], els.chord[ll], els.flap_gain[ll]))
-        A_ll, ec, en, chord, gain = self._bound_geometry
+                self.bound_influence_b, self.bound_influence_b[ll], els.e_chord[ll], els.e_normal[ll], els.chord[ll],
+                els.flap_gain[ll]))
+        A, A_ll, ec, en, chord, gain = self._bound_geometry
         f = np.asarray(flap, float)
         if f.ndim:
             f = np.broadcast_to(f, (els.n,))[ll]
         delta = np.ascontiguousarray(np.broadcast_to(gain * f, (len(ll),)), dtype=float)
-        return solve_bound_table(np.ascontiguousarray(G, dtype=float), np.ascontiguousarray(w0_b[ll]),
-                                 self._bound_ll_matrix, A_ll, active, ec, en, chord, delta, self.nu, *table,
-                                 float(tol), int(max_iter))
+        return solve_bound_step(np.ascontiguousarray(w0_b, dtype=float), ll, np.ascontiguousarray(self._gamma, dtype=float),
+                                float(self.settings.min_speed_fraction), A, self._bound_ll_matrix, A_ll, ec, en, chord,
+                                delta, float(self.nu), *table, float(tol), int(max_iter))
 
     def _iterate_bound_python(self, w0_b, flap, G, active, tol, max_iter):
         """The chord-Newton iteration of _solve_bound in numpy (any section models); the reference
@@ -443,18 +499,14 @@ class AeroModel:
         free = wk.free_points(te_i)
         if sp.convection == "free":
             qc_i = position_i + els.nodes_qc_b @ C_ib.T
-            a, b, g, rc = wk.bound_segments(qc_i, te_i, G)
             # The wake sees the bound rings with a core no smaller than the wake's own and than half
             # the distance the segment travels in one step: a bound vortex sweeping past a wake node
             # in one step is sampled, not resolved, and an unsmoothed sample kicks the node at random
             # (blade-vortex interaction of multi-bladed rotors).  The smoothing vanishes as dt -> 0.
-            mid_b = 0.5 * (a + b - 2 * position_i) @ C_ib
-            travel = np.linalg.norm(np.asarray(v_cm_b, float) + np.cross(np.asarray(omega_b, float), mid_b), axis=1)
-            rc = np.maximum(np.maximum(rc, wk.rc0), 0.5 * travel * float(dt))
-            nz = g != 0
-            v_free = induced_velocity(free, np.concatenate([seg[0], a[nz]]), np.concatenate([seg[1], b[nz]]),
-                                      np.concatenate([seg[2], g[nz]]), np.concatenate([seg[3], rc[nz]]),
-                                      sp.core_model, sp.precision) + wind
+            a, b, g, rc = _wake_and_bound_segments(*seg, qc_i, te_i, wk.left, wk.right, np.asarray(G, float),
+                                                   float(wk.rc_bound), float(wk.rc0), position_i, C_ib,
+                                                   np.asarray(v_cm_b, float), np.asarray(omega_b, float), float(dt))
+            v_free = induced_velocity(free, a, b, g, rc, sp.core_model, sp.precision) + wind
         else:
             v_free = np.broadcast_to(wind + sp.prescribed_velocity_i, free.shape)
         wk.advance(float(t), float(dt), te_i, G, v_free, float(np.linalg.norm(omega_b)))
