@@ -187,6 +187,24 @@ _TINY = {np.float64: 1e-300, np.float32: 1e-30}
 _PROTO = {np.float64: np.zeros(0, np.float64), np.float32: np.zeros(0, np.float32)}
 
 
+@njit(cache=True)
+def _point_terms(pts, origin, proto):
+    """Points (M, 3) relative to origin as (3, M) in the kernel precision (proto's dtype)."""
+    m = pts.shape[0]
+    p = np.empty((3, m), proto.dtype)
+    for i in range(m):
+        for k in range(3):
+            p[k, i] = pts[i, k] - origin[k]
+    return p
+
+
+def _per_segment(x, n):
+    """x as a contiguous float64 (n,) array (a scalar is broadcast)."""
+    if isinstance(x, np.ndarray) and x.shape == (n,) and x.dtype == np.float64 and x.flags.c_contiguous:
+        return x
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=np.float64), (n,)))
+
+
 def induced_velocity(points, seg_start, seg_end, gamma, core_radius, core_model="vatistas", precision="float64"):
     """Velocity [m/s] induced at points (M, 3) by segments seg_start -> seg_end (N, 3).
 
@@ -205,13 +223,14 @@ def induced_velocity(points, seg_start, seg_end, gamma, core_radius, core_model=
     if pts.shape[0] == 0 or n == 0:
         return out
     origin = pts[0].copy() if dtype is np.float32 else np.zeros(3)
-    p = np.ascontiguousarray((pts - origin).T, dtype=dtype)
-    g = np.ascontiguousarray(np.broadcast_to(np.asarray(gamma, dtype=np.float64), (n,)))
-    rc = np.ascontiguousarray(np.broadcast_to(np.asarray(core_radius, dtype=np.float64), (n,)))
+    g = _per_segment(gamma, n)
+    rc = _per_segment(core_radius, n)
     model = CORE_MODELS[core_model] if isinstance(core_model, str) else int(core_model)
     tiny = dtype(_TINY[dtype])
+    proto = _PROTO[dtype]
+    p = _point_terms(pts, origin, proto)
     s, r0, g, q1, q2 = _segment_terms(a, b, g, rc, origin, model, tiny, dtype(1e-20 if dtype is np.float64 else 1e-12),
-                                      _PROTO[dtype])
+                                      proto)
     big = pts.shape[0] >= SERIAL_MAX_POINTS
     chooser = _choosers.setdefault((model, precision), _ThreadChooser()) if big else None
     previous = numba.get_num_threads()
