@@ -68,8 +68,9 @@ def _point_velocity(x, y, z, ax, ay, az, r0x, r0y, r0z, gamma, q1, q2, model, ti
     if model == 1:
         for j in range(n):
             cx, cy, cz, c2, dot = _geometry(x, y, z, ax[j], ay[j], az[j], r0x[j], r0y[j], r0z[j], tiny)
-            # h^2 = c2/r02, so K/c2 = 1/(r02 sqrt(rc^4 + h^4)) = 1/sqrt(r02^2 rc^4 + c2^2), q1 = r02^2 rc^4
-            f = gamma[j] * dot / np.sqrt(q1[j] + c2 * c2 + tiny)
+            # h^2 = c2/r02, so K/c2 = 1/(r02 sqrt(rc^4 + h^4)) = 1/sqrt(r02^2 rc^4 + c2^2);
+            # q1 = r02^2 rc^4 + tiny
+            f = gamma[j] * dot / np.sqrt(q1[j] + c2 * c2)
             ux += f * cx
             uy += f * cy
             uz += f * cz
@@ -114,7 +115,7 @@ def _segment_terms(a, b, gamma, rc, origin, model, tiny, line_eps, proto):
         rcj[0] = rc[j]            # the core radius in the kernel precision
         rc2 = rcj[0] * rcj[0]
         if model == 1:
-            q1[j] = r02 * r02 * rc2 * rc2
+            q1[j] = r02 * r02 * rc2 * rc2 + tiny
             q2[j] = 0
         elif model == 2:
             q1[j] = r02 + tiny
