@@ -318,31 +318,38 @@ def _section_forces(u, wz, speed, ec, es, en, cl, cd, cm, area, chord, rho):
     return force, moment, gamma
 
 
-def section_loads(els: ElementSet, w_b: np.ndarray, flap, models, rho: float, nu: float) -> SectionLoads:
+def section_groups(els: ElementSet, models) -> list:
+    """[(model, element indices)] per section model used by els (section_loads' grouping)."""
+    groups = [(model, np.flatnonzero(els.section == k)) for k, model in enumerate(models)]
+    return [(model, ix) for model, ix in groups if len(ix)]
+
+
+def section_loads(els: ElementSet, w_b: np.ndarray, flap, models, rho: float, nu: float, groups=None
+                  ) -> SectionLoads:
     """Section loads from the relative air velocity w_b (n, 3) [m/s] at each element (body frame).
 
     flap: scalar or (n,) [rad], applied through els.flap_gain; models: list of SectionModel in the
-    order of els.section_names.  The geometry and force arithmetic run compiled around the section
-    models' coefficients() calls (same formulas as element_frames; equal to round-off).
+    order of els.section_names; groups: section_groups(els, models) if the caller keeps it.  The
+    geometry and force arithmetic run compiled around the section models' coefficients() calls
+    (same formulas as element_frames; equal to round-off).
     """
     w_b = np.ascontiguousarray(w_b, dtype=float)
     ec, es, ref, u, wz, speed, alpha, re = _section_kinematics(w_b, els.e_chord, els.e_span, els.e_normal, els.r_b,
                                                                els.chord, els.axisymmetric, float(nu))
-    delta = els.flap_gain * np.broadcast_to(np.asarray(flap, float), (els.n,))
-    if len(models) == 1:
-        cl, cd, cm = (np.broadcast_to(x, (els.n,)) for x in models[0].coefficients(alpha, delta, re))
-    else:
-        cl = np.empty(els.n)
-        cd = np.empty(els.n)
-        cm = np.empty(els.n)
-        for k, model in enumerate(models):
-            m = els.section == k
-            if np.any(m):
-                cl[m], cd[m], cm[m] = (np.broadcast_to(x, (int(m.sum()),)) for x in
-                                       model.coefficients(alpha[m], delta[m], re[m]))
-    c = lambda x: np.ascontiguousarray(x, dtype=float)  # noqa: E731
-    force, moment, gamma = _section_forces(u, wz, speed, ec, es, els.e_normal, c(cl), c(cd), c(cm), els.area,
-                                           els.chord, float(rho))
+    f = np.asarray(flap, float)
+    delta = els.flap_gain * (f if f.ndim == 0 else np.broadcast_to(f, (els.n,)))
+    if groups is None:
+        groups = section_groups(els, models)
+    cl = np.empty(els.n)
+    cd = np.empty(els.n)
+    cm = np.empty(els.n)
+    for model, ix in groups:
+        if len(ix) == els.n:
+            cl[:], cd[:], cm[:] = model.coefficients(alpha, delta, re)
+        else:
+            cl[ix], cd[ix], cm[ix] = model.coefficients(alpha[ix], delta[ix], re[ix])
+    force, moment, gamma = _section_forces(u, wz, speed, ec, es, els.e_normal, cl, cd, cm, els.area, els.chord,
+                                           float(rho))
     return SectionLoads(alpha, re, speed, cl, cd, cm, gamma, force, moment, ref)
 
 

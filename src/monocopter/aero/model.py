@@ -23,7 +23,8 @@ from ..sections.analytic import analytic_section, disc_plate
 from ..sections.base import SectionModel
 from ..vehicle.model import Air, Vehicle
 from .biot_savart import induced_velocity
-from .elements import ElementSet, SectionLoads, cross, section_loads, subset_elements, vehicle_elements
+from .elements import (ElementSet, SectionLoads, cross, section_groups, section_loads, subset_elements,
+                       vehicle_elements)
 from .wake import FreeWake, WakeSettings
 
 INFLOWS = ("none", "quasi_steady", "free_wake")
@@ -169,6 +170,7 @@ class AeroModel:
         self.compiled_bound = True
         self._bound_args = None
         self._bound_geometry = None
+        self._groups = None
 
     # ---- helpers ------------------------------------------------------------------------------
     def _bound_influence(self):
@@ -186,7 +188,9 @@ class AeroModel:
         return A
 
     def _sections(self, w_b, flap) -> SectionLoads:
-        return section_loads(self.elements, w_b, flap, self.section_models, self.rho, self.nu)
+        if self._groups is None:
+            self._groups = section_groups(self.elements, self.section_models)
+        return section_loads(self.elements, w_b, flap, self.section_models, self.rho, self.nu, self._groups)
 
     def _lifting_gamma(self, w_ll, flap, copies: int = 1):
         """Bound circulation 0.5 |W_s| c cl [m^2/s] of the lifting elements only, for `copies` stacked
