@@ -17,12 +17,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..sections.analytic import analytic_section, disc_plate
 from ..sections.base import SectionModel
 from ..vehicle.model import Air, Vehicle
 from .biot_savart import induced_velocity
-from .elements import ElementSet, SectionLoads, cross, section_loads, subset_elements, vehicle_elements
+from .elements import (ElementSet, SectionLoads, cross, section_groups, section_loads, subset_elements,
+                       vehicle_elements)
 from .wake import FreeWake, WakeSettings
 
 INFLOWS = ("none", "quasi_steady", "free_wake")
@@ -63,6 +65,56 @@ def default_section_models(els: ElementSet, vehicle: Vehicle | None) -> dict[str
             table = section_model(name)
             out[name] = table if table is not None else analytic_section(name, frac)
     return out
+
+
+@njit(cache=True)
+def _wake_and_bound_segments(sa, sb, sg, src, qc_i, te_i, left, right, gamma, rc_bound, rc0, position_i, C_ib,
+                             v_cm_b, omega_b, dt):
+    """The segments the free points see: the wake's (sa, sb, sg, src) followed by the bound rings'
+    with nonzero circulation (FreeWake.bound_segments order: qc edge, outboard, te edge, inboard),
+    each bound core max(rc_bound, rc0, half the distance its midpoint travels in dt) [m]."""
+    nw = sa.shape[0]
+    nl = left.shape[0]
+    nz = 0
+    for e in range(nl):
+        if gamma[e] != 0:
+            nz += 1
+    n = nw + 4 * nz
+    a = np.empty((n, 3))
+    b = np.empty((n, 3))
+    g = np.empty(n)
+    rc = np.empty(n)
+    a[:nw] = sa
+    b[:nw] = sb
+    g[:nw] = sg
+    rc[:nw] = src
+    c = nw
+    for side in range(4):
+        for e in range(nl):
+            if gamma[e] == 0:
+                continue
+            for k in range(3):
+                if side == 0:
+                    a[c, k], b[c, k] = qc_i[left[e], k], qc_i[right[e], k]
+                elif side == 1:
+                    a[c, k], b[c, k] = qc_i[right[e], k], te_i[right[e], k]
+                elif side == 2:
+                    a[c, k], b[c, k] = te_i[right[e], k], te_i[left[e], k]
+                else:
+                    a[c, k], b[c, k] = te_i[left[e], k], qc_i[left[e], k]
+            m = np.empty(3)
+            for j in range(3):
+                m[j] = 0.0
+                for k in range(3):
+                    m[j] += 0.5 * (a[c, k] + b[c, k] - 2 * position_i[k]) * C_ib[k, j]
+            vx = v_cm_b[0] + (omega_b[1] * m[2] - omega_b[2] * m[1])
+            vy = v_cm_b[1] + (omega_b[2] * m[0] - omega_b[0] * m[2])
+            vz = v_cm_b[2] + (omega_b[0] * m[1] - omega_b[1] * m[0])
+            travel = np.sqrt(vx * vx + vy * vy + vz * vz)
+            g[c] = gamma[e]
+            rc[c] = max(max(rc_bound, rc0), 0.5 * travel * dt)
+            c += 1
+    return a, b, g, rc
 
 
 def rotation_about(axis_unit, angle):
@@ -113,6 +165,12 @@ class AeroModel:
         self.bound_influence_b = self._bound_influence() if self.wake is not None else None
         self._lifting_sets: dict[int, tuple] = {}
         self._bound_ll_matrix = None
+        # the bound-circulation iteration in one compiled call (bound_solver.py) when the lifting
+        # elements use one section table; False forces the numpy iteration (same results to round-off)
+        self.compiled_bound = True
+        self._bound_args = None
+        self._bound_geometry = None
+        self._groups = None
 
     # ---- helpers ------------------------------------------------------------------------------
     def _bound_influence(self):
@@ -130,7 +188,9 @@ class AeroModel:
         return A
 
     def _sections(self, w_b, flap) -> SectionLoads:
-        return section_loads(self.elements, w_b, flap, self.section_models, self.rho, self.nu)
+        if self._groups is None:
+            self._groups = section_groups(self.elements, self.section_models)
+        return section_loads(self.elements, w_b, flap, self.section_models, self.rho, self.nu, self._groups)
 
     def _lifting_gamma(self, w_ll, flap, copies: int = 1):
         """Bound circulation 0.5 |W_s| c cl [m^2/s] of the lifting elements only, for `copies` stacked
@@ -193,12 +253,62 @@ class AeroModel:
         # nearly at rest carry their 2-D load but no bound vortex: their 'trailing edge' wake would
         # be shed ahead of them and run over at once.  Their rings get zero strength, so the
         # vortex lattice stays closed.
+        table = self._bound_table() if self.compiled_bound else None
+        if table is not None:
+            w, vb, G, err, self.lagged, self.shedding = self._solve_bound_compiled(w0_b, flap, table, tol, max_iter)
+            self.bound_residual = float(err)
+            self._gamma = G
+            return w, vb, G
         u = np.sum(w0_b[ll] * els.e_chord[ll], axis=1)
         speed = np.hypot(u, np.sum(w0_b[ll] * els.e_normal[ll], axis=1))
         active = (u > 0) & (speed > self.settings.min_speed_fraction * max(speed.max(), 1e-12))
         self.shedding = active
         G = np.where(active, self._gamma, 0.0)
 
+        G, err = self._iterate_bound_python(w0_b, flap, G, active, tol, max_iter)
+        vb = np.einsum("ijk,j->ik", A, G)
+        self.bound_residual = float(err)
+        self._gamma = G
+        return w0_b + vb, vb, G
+
+    def _bound_table(self):
+        """(data, alpha0, h, flap_axis, logre_axis) of the lifting elements' section table if they all
+        use one TableSectionModel and none is disc-like, else None (the numpy iteration runs)."""
+        if self._bound_args is None:
+            from ..tables.evaluator import TableSectionModel
+            ll = self.lifting
+            models = {id(self.section_models[k]): self.section_models[k] for k in np.unique(self.elements.section[ll])}
+            m = next(iter(models.values())) if len(models) == 1 else None
+            ok = isinstance(m, TableSectionModel) and not np.any(self.elements.axisymmetric[ll])
+            self._bound_args = (m.data, m.alpha0, m.h, m.flap_axis, m.logre_axis) if ok else False
+        return self._bound_args or None
+
+    def _solve_bound_compiled(self, w0_b, flap, table, tol, max_iter):
+        """_solve_bound in one numba call (bound_solver.solve_bound_step, the same operations as the
+        numpy path).  Returns (W, bound-ring velocity, Gamma, residual, lagged, shedding)."""
+        from .bound_solver import solve_bound_step
+        ll, els = self.lifting, self.elements
+        if self._bound_ll_matrix is None:
+            nl = len(ll)
+            self._bound_ll_matrix = np.ascontiguousarray(self.bound_influence_b[ll].transpose(0, 2, 1).reshape(3 * nl, nl))
+        if self._bound_geometry is None:
+            self._bound_geometry = tuple(np.ascontiguousarray(x) for x in (
+                self.bound_influence_b, self.bound_influence_b[ll], els.e_chord[ll], els.e_normal[ll], els.chord[ll],
+                els.flap_gain[ll]))
+        A, A_ll, ec, en, chord, gain = self._bound_geometry
+        f = np.asarray(flap, float)
+        if f.ndim:
+            f = np.broadcast_to(f, (els.n,))[ll]
+        delta = np.ascontiguousarray(np.broadcast_to(gain * f, (len(ll),)), dtype=float)
+        return solve_bound_step(np.ascontiguousarray(w0_b, dtype=float), ll, np.ascontiguousarray(self._gamma, dtype=float),
+                                float(self.settings.min_speed_fraction), A, self._bound_ll_matrix, A_ll, ec, en, chord,
+                                delta, float(self.nu), *table, float(tol), int(max_iter))
+
+    def _iterate_bound_python(self, w0_b, flap, G, active, tol, max_iter):
+        """The chord-Newton iteration of _solve_bound in numpy (any section models); the reference
+        of the compiled one (bound_solver.py).  Returns (Gamma (n_lifting,), residual [m^2/s])."""
+        A = self.bound_influence_b
+        ll = self.lifting
         nl = len(ll)
         A_ll = A[ll]
         # the iteration needs the bound rings' velocity at the lifting elements only: one (3 nl, nl)
@@ -258,10 +368,7 @@ class AeroModel:
         if np.any(lag):
             G = G.copy()
             G[lag] = sl[lag]
-        vb = np.einsum("ijk,j->ik", A, G)
-        self.bound_residual = float(err)
-        self._gamma = G
-        return w0_b + vb, vb, G
+        return G, err
 
     def _quasi_steady(self, v_cm_b, omega_b, flap, wind_b, n_iter=40):
         """Annular momentum (BEMT) inflow per lifting element, Glauert's formula for edgewise flow.
@@ -336,9 +443,7 @@ class AeroModel:
     def _wake_segments(self, te_i):
         """The shed wake's net segments at time self.t without those of zero circulation (trailed
         between equal rings, non-shedding elements: they induce exactly nothing)."""
-        seg = self.wake.segments(self.t, te_i)
-        nz = seg[2] != 0
-        return tuple(x[nz] for x in seg)
+        return self.wake.segments(self.t, te_i, drop_zero=True)
 
     def _free_wake_velocity(self, position_i, C_ib, wind_i, extra_points_i=None):
         """Wake-induced velocity (without the bound rings) at the elements (body frame) and at
@@ -398,18 +503,14 @@ class AeroModel:
         free = wk.free_points(te_i)
         if sp.convection == "free":
             qc_i = position_i + els.nodes_qc_b @ C_ib.T
-            a, b, g, rc = wk.bound_segments(qc_i, te_i, G)
             # The wake sees the bound rings with a core no smaller than the wake's own and than half
             # the distance the segment travels in one step: a bound vortex sweeping past a wake node
             # in one step is sampled, not resolved, and an unsmoothed sample kicks the node at random
             # (blade-vortex interaction of multi-bladed rotors).  The smoothing vanishes as dt -> 0.
-            mid_b = 0.5 * (a + b - 2 * position_i) @ C_ib
-            travel = np.linalg.norm(np.asarray(v_cm_b, float) + np.cross(np.asarray(omega_b, float), mid_b), axis=1)
-            rc = np.maximum(np.maximum(rc, wk.rc0), 0.5 * travel * float(dt))
-            nz = g != 0
-            v_free = induced_velocity(free, np.concatenate([seg[0], a[nz]]), np.concatenate([seg[1], b[nz]]),
-                                      np.concatenate([seg[2], g[nz]]), np.concatenate([seg[3], rc[nz]]),
-                                      sp.core_model, sp.precision) + wind
+            a, b, g, rc = _wake_and_bound_segments(*seg, qc_i, te_i, wk.left, wk.right, np.asarray(G, float),
+                                                   float(wk.rc_bound), float(wk.rc0), position_i, C_ib,
+                                                   np.asarray(v_cm_b, float), np.asarray(omega_b, float), float(dt))
+            v_free = induced_velocity(free, a, b, g, rc, sp.core_model, sp.precision) + wind
         else:
             v_free = np.broadcast_to(wind + sp.prescribed_velocity_i, free.shape)
         wk.advance(float(t), float(dt), te_i, G, v_free, float(np.linalg.norm(omega_b)))
