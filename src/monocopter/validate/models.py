@@ -48,7 +48,10 @@ def free_wake_average(vehicle, v_cm_b, omega_b, turns: float = 2.0, steps_per_re
     C_wb = body_to_wind(coning, feather)
     # CM offset from the axis, perpendicular to Omega: V = Omega x d  =>  d = (V x Omega) / |Omega|^2
     d_b = np.cross(v_cm_b, omega_b) / rate**2
-    model = AeroModel(vehicle, inflow="free_wake", wake_settings=WakeSettings(turns=turns))
+    # float64 wake sums: the averaged loads of a free hover wake are sensitive to round-off
+    # (float32 moved the 3rd-revolution mean lift by 1-5 %, float64 runs of two code versions
+    # agreed to 3e-4), and a validation figure must not depend on it; flights keep float32.
+    model = AeroModel(vehicle, inflow="free_wake", wake_settings=WakeSettings(turns=turns, precision="float64"))
     period = 2 * np.pi / rate
     dt = period / steps_per_rev
     n_total = int(round((turns + 1) * steps_per_rev))
