@@ -158,6 +158,19 @@ def rigid_rhs(y, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, pa
 
 
 @nb.njit(cache=True)
+def _end_of_step(yn, act):
+    """After an RK4 step: the flap's hard stop (act[3] the deflection limit) and the
+    attitude quaternion back to unit length."""
+    if act[3] > 0 and abs(yn[13]) > act[3]:
+        yn[13] = act[3] if yn[13] > 0 else -act[3]
+        yn[14] = 0.0
+    n = np.sqrt(yn[6] ** 2 + yn[7] ** 2 + yn[8] ** 2 + yn[9] ** 2)
+    if n > 0 and np.isfinite(n):
+        yn[6:10] = yn[6:10] / n
+    return yn
+
+
+@nb.njit(cache=True)
 def rk4_flight_step(y, dt, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, part_J, act, wind_i,
                     r_b, e_c, e_s, e_n, chord, area, section, flap_gain, axisym, lifting, rho, nu, table, grid,
                     disc_area, guess):
@@ -174,13 +187,7 @@ def rk4_flight_step(y, dt, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, 
     k4, _, _, _ = flight_rhs(y + dt * k3, flap_cmd, prop_cmd, body, J, J_inv, g_i, prop, part, part_J, act,
                              wind_i, r_b, e_c, e_s, e_n, chord, area, section, flap_gain, axisym, lifting, rho, nu,
                              table, grid, disc_area, vi)
-    yn = y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    if act[3] > 0 and abs(yn[13]) > act[3]:      # flap hard stop
-        yn[13] = act[3] if yn[13] > 0 else -act[3]
-        yn[14] = 0.0
-    n = np.sqrt(yn[6] ** 2 + yn[7] ** 2 + yn[8] ** 2 + yn[9] ** 2)
-    if n > 0 and np.isfinite(n):
-        yn[6:10] = yn[6:10] / n
+    yn = _end_of_step(y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), act)
     return yn, F1, M1, vi
 
 
@@ -192,13 +199,7 @@ def rk4_held_step(y, dt, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, 
     k2 = rigid_rhs(y + 0.5 * dt * k1, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
     k3 = rigid_rhs(y + 0.5 * dt * k2, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
     k4 = rigid_rhs(y + dt * k3, flap_cmd, prop_cmd, Fa, Ma, body, J, J_inv, g_i, prop, part, part_J, act)
-    yn = y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    if act[3] > 0 and abs(yn[13]) > act[3]:      # flap hard stop
-        yn[13] = act[3] if yn[13] > 0 else -act[3]
-        yn[14] = 0.0
-    n = np.sqrt(yn[6] ** 2 + yn[7] ** 2 + yn[8] ** 2 + yn[9] ** 2)
-    if n > 0 and np.isfinite(n):
-        yn[6:10] = yn[6:10] / n
+    yn = _end_of_step(y + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), act)
     return yn
 
 
