@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -45,9 +44,8 @@ import pytest
 from scipy import special
 
 from monocopter.cfd import foamenv
-from test_solver_rotating_frame import (END_TIME, closed_cylinder_subs, frame_angle, make_case,
-                                        omega_of_t, omega_table, read_forces, read_internal,
-                                        rel_diff, rotate, run_foam, time_dirs)
+from test_solver_rotating_frame import (assert_runs_agree, closed_cylinder_subs, frame_angle, make_case,
+                                        read_internal, rotate, run_foam, time_dirs)
 
 SOLVER = "rotatingFramePimpleFoam"
 
@@ -131,18 +129,7 @@ def test_absolute_formulation_matches_pimplefoam_mrf(tmp_path, simulation_type, 
     stock = run_square_rotor(tmp_path / "stock", "pimpleFoam", simulation_type, entry)
     end = f"{N_STEPS * DT:g}"
     fields = ["U", "p", "phi"] + (["k", "omega", "nut"] if simulation_type == "RAS" else [])
-    for name in fields:
-        a, b = read_internal(own / end / name), read_internal(stock / end / name)
-        err = rel_diff(a, b)
-        print(f"{simulation_type} {omega} {name}: max|a-b|/max|b| = {err:.1e}")
-        assert err < 1e-12, name
-    for kind in ("force", "moment"):
-        a, b = read_forces(own, kind), read_forces(stock, kind)
-        assert a.shape == b.shape == (N_STEPS, 4)
-        assert np.abs(b[-1, 1:]).max() > 0.0
-        err = rel_diff(a[:, 1:], b[:, 1:])
-        print(f"{simulation_type} {omega} {kind}: max|a-b|/max|b| = {err:.1e}")
-        assert err < 1e-12, kind
+    assert_runs_agree(own, stock, end, fields, N_STEPS, 1e-12, f"{simulation_type} {omega}")
     # not a trivial flow: the body drives it at Omega x r
     assert np.abs(read_internal(own / end / "U")).max() > 1.0
 

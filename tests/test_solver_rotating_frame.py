@@ -141,6 +141,23 @@ def rel_diff(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(a - b).max()) / scale
 
 
+def assert_runs_agree(own: Path, stock: Path, end: str, fields: list[str], n_steps: int, tol: float,
+                      label: str) -> None:
+    """Two runs of the same case: every field at time `end` and the force and moment
+    histories (n_steps rows, not all zero) agree to max|a-b|/max|b| < tol."""
+    for name in fields:
+        err = rel_diff(read_internal(own / end / name), read_internal(stock / end / name))
+        print(f"{label} {name}: max|a-b|/max|b| = {err:.1e}")
+        assert err < tol, name
+    for kind in ("force", "moment"):
+        a, b = read_forces(own, kind), read_forces(stock, kind)
+        assert a.shape == b.shape == (n_steps, 4)
+        assert np.abs(b[-1, 1:]).max() > 0.0
+        err = rel_diff(a[:, 1:], b[:, 1:])
+        print(f"{label} {kind}: max|a-b|/max|b| = {err:.1e}")
+        assert err < tol, kind
+
+
 # --------------------------------------------------------------------------- 1. exact solution
 
 OMEGA_PEAK = 1.5     # rad/s
@@ -319,19 +336,7 @@ def test_constant_omega_matches_srfpimplefoam(tmp_path, simulation_type):
     stock = run_square_rotor(tmp_path / "stock", "SRFPimpleFoam", simulation_type)
     end = f"{N_STEPS * 0.005:g}"
     fields = ["Urel", "p", "U"] + (["k", "omega", "nut"] if simulation_type == "RAS" else [])
-    for name in fields:
-        a = read_internal(own / end / name)
-        b = read_internal(stock / end / name)
-        err = rel_diff(a, b)
-        print(f"{simulation_type} {name}: rel diff {err:.1e}")
-        assert err < 1e-6, name
-    for kind in ("force", "moment"):
-        a, b = read_forces(own, kind), read_forces(stock, kind)
-        assert a.shape == b.shape == (N_STEPS, 4)
-        assert np.abs(b[-1, 1:]).max() > 0.0
-        err = rel_diff(a[:, 1:], b[:, 1:])
-        print(f"{simulation_type} {kind}: rel diff {err:.1e}")
-        assert err < 1e-6, kind
+    assert_runs_agree(own, stock, end, fields, N_STEPS, 1e-6, simulation_type)
     a, b = read_force_coeffs(own), read_force_coeffs(stock)
     assert a.shape == b.shape == (N_STEPS, 7)
     for col, name in ((1, "Cd"), (3, "Cl"), (5, "CmPitch")):
