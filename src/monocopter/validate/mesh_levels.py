@@ -22,10 +22,9 @@ import pandas as pd
 from monocopter.cfd.gci import gci3_h
 from monocopter.cfd3d.mesh3d import LEVELS
 from monocopter.errors import InputError
-from monocopter.validate.compare import load_cfd_table
+from monocopter.validate.compare import CFD_COLUMNS, load_cfd_table
 
 STATE = ("vehicle", "rpm", "coning_deg", "feather_deg", "pivot_r_m")
-LOADS = ("Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm")
 
 
 def wing_cell_size(mesh: str) -> float:
@@ -41,7 +40,7 @@ def _mesh_of(df: pd.DataFrame, path: Path) -> str:
     return meshes.pop()
 
 
-def shared_states(paths: list[Path], loads=LOADS) -> tuple[pd.DataFrame, list[str]]:
+def shared_states(paths: list[Path], loads=CFD_COLUMNS) -> tuple[pd.DataFrame, list[str]]:
     """One row per (state, load) present and not failed in every table, coarse to fine."""
     if len(paths) < 2:
         raise InputError("mesh_levels", "tables", f"{len(paths)} given", "two or three tables, coarse to fine")
@@ -97,9 +96,9 @@ def main(argv=None) -> int:
     ap.add_argument("--csv", type=Path, help="write the table as CSV here")
     a = ap.parse_args(argv)
     loads = tuple(x.strip() for x in a.loads.split(",") if x.strip())
-    bad = [x for x in loads if x not in LOADS]
+    bad = [x for x in loads if x not in CFD_COLUMNS]
     if bad:
-        raise InputError("--loads", ",".join(bad), "unknown load column", ", ".join(LOADS))
+        raise InputError("--loads", ",".join(bad), "unknown load column", ", ".join(CFD_COLUMNS))
     t, meshes = shared_states(a.tables, loads)
     md = to_markdown(t, meshes)
     if a.md:
