@@ -261,7 +261,7 @@ def test_coarse_case_end_to_end_and_diverging_case_recorded(tmp_path):
     assert len(df) == 2 and meta["failed"][0]["case"] == bad["case"]
     assert df.set_index("case").loc[bad["case"], "status"] == "failed"
     assert np.isnan(df.set_index("case").loc[bad["case"], "cl"])
-    assert meta["openfoam_version"].startswith("v1912") or meta["openfoam_version"] != "unknown"
+    assert meta["openfoam_version"].startswith("v1912"), meta["openfoam_version"]
     assert meta["mesh"]["level 0"]["cells"] == 64 * 32
 
 
