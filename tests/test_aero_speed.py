@@ -122,3 +122,29 @@ def test_compiled_held_load_step_matches_python_rhs():
     assert a.shape == b.shape and a.shape[0] > 10 and np.abs(a[:, 22]).max() > 1.0   # the flap moved [deg]
     rel = np.abs(a - b).max(axis=0) / np.maximum(np.abs(a).max(axis=0), 1e-3)
     assert rel.max() < 1e-9
+
+
+def test_compiled_free_point_segments_match_bound_segments(spun):
+    """model._wake_and_bound_segments (compiled) against its numpy twin: the wake's segments, then
+    FreeWake.bound_segments of the nonzero rings with the core max(rc_bound, rc0, travel dt / 2)."""
+    from monocopter.aero.model import _wake_and_bound_segments
+    _, m, om = spun
+    wk = m.wake
+    v_cm, dt = np.array([0.3, -0.2, 0.1]), 2 * np.pi / 50.0 / 24
+    qc = m.position_i + m.elements.nodes_qc_b @ m.C_ib.T
+    te = m.position_i + m.elements.nodes_te_b @ m.C_ib.T
+    G = np.asarray(m._gamma, float).copy()
+    G[::3] = 0.0                                     # some rings without circulation: left out
+    seg = m._wake_segments(te)
+    got = _wake_and_bound_segments(*seg, qc, te, wk.left, wk.right, G, float(wk.rc_bound), float(wk.rc0),
+                                   m.position_i, m.C_ib, v_cm, np.asarray(om, float), dt)
+    a, b, g, rc = wk.bound_segments(qc, te, G)
+    mid_b = 0.5 * (a + b - 2 * m.position_i) @ m.C_ib
+    travel = np.linalg.norm(v_cm + np.cross(om, mid_b), axis=1)
+    rc = np.maximum(np.maximum(rc, wk.rc0), 0.5 * travel * dt)
+    nz = g != 0
+    want = [np.concatenate([s, x[nz]]) for s, x in zip(seg, (a, b, g, rc))]
+    assert 0 < nz.sum() < len(nz)
+    for x, y in zip(got, want):
+        assert x.shape == y.shape
+        assert np.allclose(x, y, rtol=1e-14, atol=1e-15)
