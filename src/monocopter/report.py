@@ -17,6 +17,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from monocopter.validate.compare import varied_coordinate
+
 
 def _rel(p: Path, out_dir: Path) -> str:
     return os.path.relpath(Path(p).resolve(), out_dir.resolve())
@@ -108,7 +110,7 @@ def validation_rows_section(path: Path, loads=("Fz", "Fx", "Mz")) -> list[str]:
     lines = [f"Per state ({data.get('frame', 'wind frame')}); error = (model - CFD) / |CFD force or moment|:", ""]
     for sweep in dict.fromkeys(r["sweep"] for r in rows):
         sub = [r for r in rows if r["sweep"] == sweep]
-        varied = "rpm" if len({r["rpm"] for r in sub}) > 1 else "feather_deg"
+        varied = varied_coordinate(r["rpm"] for r in sub)
         head = [varied, "status"]
         for ld in loads:
             unit = "N" if ld.startswith("F") else "N m"

@@ -178,6 +178,11 @@ def compare(df: pd.DataFrame, models: dict[str, ModelFn], load_vehicle=None) -> 
     return Comparison(out, list(models), summarize(out, list(models)))
 
 
+def varied_coordinate(rpms) -> str:
+    """The coordinate a sweep varies, from its states' RPMs: 'rpm' if they differ, else 'feather_deg'."""
+    return "rpm" if len(set(float(r) for r in rpms)) > 1 else "feather_deg"
+
+
 def summarize(t: pd.DataFrame, models: list[str]) -> dict:
     """Lift exponent, Fx sign change and RMS relative errors, for CFD and each model."""
     usable = t[t["status"] != "failed"]
@@ -185,7 +190,7 @@ def summarize(t: pd.DataFrame, models: list[str]) -> dict:
             "cases_unconverged": int((t["status"] == "unconverged").sum()),
             "cases_failed": int((t["status"] == "failed").sum()), "sweeps": {}}
     for sweep, g in usable.groupby("sweep"):
-        varied = "rpm" if g["rpm"].nunique() > 1 else "feather_deg"
+        varied = varied_coordinate(g["rpm"])
         g = g.sort_values(varied)
         s = {"varied": varied, "vehicle": str(g["vehicle"].iloc[0]), "points": int(len(g))}
         srcs = {"cfd": {c: g[col].to_numpy(float) for c, col in zip(COMPONENTS, CFD_COLUMNS)}}
@@ -214,7 +219,7 @@ def plot(cmp: Comparison, folder: Path) -> list[Path]:
     t = cmp.table[cmp.table["status"] != "failed"]
     files = []
     for sweep, g in t.groupby("sweep"):
-        varied = "rpm" if g["rpm"].nunique() > 1 else "feather_deg"
+        varied = varied_coordinate(g["rpm"])
         g = g.sort_values(varied)
         x = g[varied].to_numpy(float)
         comps = ("Fz",) if varied == "rpm" else COMPONENTS
