@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from monocopter.cfd3d import case3d, forces3d, geometry, mesh3d, sweep3d
@@ -320,9 +321,11 @@ def test_validate_command_reads_a_table_without_openfoam(tmp_path, capsys):
     _fake_results(tmp_path / "res", cfg, "quick", loads_w)
     csv_path, _ = sweep3d.collect(cfg, "quick", tmp_path / "res", tmp_path / "tables")
     from monocopter.cli import main
-    assert main(["validate", "--table", str(csv_path), "--json", "--no-free-wake"]) == 0
+    compare_csv = tmp_path / "new" / "folder" / "compare.csv"     # --csv creates its folder
+    assert main(["validate", "--table", str(csv_path), "--json", "--no-free-wake", "--csv", str(compare_csv)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["fidelity"] == "quick"
+    assert len(pd.read_csv(compare_csv)) == len(out["rows"])
     assert out["summary"]["cases_failed"] == len(sweep3d.fidelity_settings(cfg, "quick")["sweeps"])
     assert out["summary"]["sweeps"]["rpm"]["lift_exponent_200_1000_cfd"] == pytest.approx(2.0, abs=1e-6)
     # a table computed for another definition of the vehicle is refused with one line (exit 2)

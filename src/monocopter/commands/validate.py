@@ -36,6 +36,7 @@ def run(args) -> int:
     models = available_models(free_wake=not args.no_free_wake)
     cmp = compare(df, models)
     if args.csv:
+        Path(args.csv).parent.mkdir(parents=True, exist_ok=True)   # as --plots does for its folder
         cmp.table.to_csv(args.csv, index=False)
     plots = [str(p) for p in cmp_plot(cmp, args.plots)] if args.plots else []
     out = {"cfd_table": str(path), "fidelity": prov.get("fidelity"), "cfd_settings": prov.get("settings"),
