@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from monocopter.aero import AeroModel
 from monocopter.aero.elements import cross, element_frames, section_loads
 from monocopter.aero.model import run_prescribed
 from monocopter.aero.wake import WakeSettings

@@ -7,7 +7,6 @@ import copy
 import numpy as np
 import pytest
 
-from monocopter.aero.biot_savart import induced_velocity
 from monocopter.aero.elements import rotor_elements
 from monocopter.aero.model import AeroModel, run_prescribed
 from monocopter.aero.output import wake_segments, write_wake_vtk, plot_wake

@@ -1,10 +1,8 @@
 """The Snakemake workflow: lint, the cluster profile's DAG, and resuming after a kill."""
 from __future__ import annotations
 
-import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
