@@ -641,6 +641,11 @@ def read_cached_result(path: Path, name: str) -> dict | None:
         r = json.loads(Path(path).read_text())
     except (OSError, ValueError):
         return None
+    return checked_result(r, name)
+
+
+def checked_result(r, name: str) -> dict | None:
+    """r if it is a usable result of case NAME (read_cached_result's rules), else None."""
     if not isinstance(r, dict) or r.get("case") != name or r.get("status") not in RESULT_STATUSES:
         return None
     for k in ("cl", "cd", "cm"):

@@ -26,7 +26,8 @@ def record(result: dict) -> dict:
     mesh = result.get("mesh") or {}
     rec["mesh"] = {k: mesh.get(k) for k in ("cells", "n_around", "n_radial", "first_cell_height_c")}
     rec["settings"] = next((n for n in result.get("notes", []) if n.startswith("fidelity ")), None)
-    rec["decision"] = [n for n in result.get("notes", []) if not n.startswith("fidelity ")]
+    # a result restored from a record gives back that record (its restore note is not a decision)
+    rec["decision"] = [n for n in result.get("notes", []) if not n.startswith(("fidelity ", RESTORED_PREFIX))]
     return rec
 
 
@@ -52,3 +53,51 @@ def load_records(folder: Path) -> list[dict]:
         if rec.get("format") == FORMAT:
             out.append(rec)
     return out
+
+
+RESTORED_PREFIX = "restored from the compact record "
+RESTORED_NOTE = RESTORED_PREFIX + "{path} (no run directory: cannot be reanalysed)"
+
+
+def result_of(rec: dict, source: str) -> dict:
+    """The case result a record came from, as far as the record keeps it: every table column,
+    status, window, timing and mesh size; the force history is gone (``reanalyse``/``extend``
+    cannot redo such a case, they need its run directory)."""
+    if rec.get("format") != FORMAT:
+        raise ValueError(f"{source}: not a {FORMAT} record")
+    res = {k: rec.get(k) for k in KEYS}
+    res["wall_s"] = res["wall_s"] or {}
+    res["cpu_s"] = res["cpu_s"] or {}
+    res["mesh"] = rec.get("mesh") or {}
+    res["notes"] = ([rec["settings"]] if rec.get("settings") else []) + list(rec.get("decision") or []) \
+        + [RESTORED_NOTE.format(path=source)]
+    return res
+
+
+def restore_records(folder: Path, results_dir: Path, shown=str) -> tuple[list[Path], list[Path]]:
+    """Put every record of FOLDER back as RESULTS_DIR/<case>.json, so that a sweep (and the
+    workflow) resumes after a new checkout without redoing finished cases.  A result that is
+    already there is kept (it is at least as complete as its record).  Returns (written, kept)."""
+    from .run2d import checked_result, read_cached_result
+
+    results_dir = Path(results_dir)
+    results_dir.mkdir(parents=True, exist_ok=True)
+    written, kept = [], []
+    for f in sorted(Path(folder).glob("*.json")):
+        rec = json.loads(f.read_text())
+        if rec.get("format") != FORMAT:
+            continue
+        name = rec.get("case")
+        if not isinstance(name, str) or name != f.stem:
+            raise ValueError(f"{f}: record's case {name!r} does not match its file name")
+        target = results_dir / f"{name}.json"
+        if target.exists() and read_cached_result(target, name) is not None:
+            kept.append(target)
+            continue
+        res = result_of(rec, shown(f))
+        if checked_result(res, name) is None:
+            raise ValueError(f"{f}: record lacks what a case result needs (status, cl/cd/cm, solver)")
+        write_text(target, json.dumps(res, indent=1) + "\n")
+        written.append(target)
+    return written, kept
+

@@ -7,6 +7,7 @@
     python -m monocopter.cfd2d.sweep2d export  [--out DIR] --to FOLDER                        (compact per-case records for git)
     python -m monocopter.cfd2d.sweep2d envelope                                               (Re, alphas, flaps from the vehicle)
     python -m monocopter.cfd2d.sweep2d extend  [--gci-only] [--jobs N]                        (run cases over tolerance longer)
+    python -m monocopter.cfd2d.sweep2d restore [--out DIR] --from FOLDER                     (records back as results: resume)
     python -m monocopter.cfd2d.sweep2d cost    --records FOLDER [--fidelity-levels ...]       (wall time from measured CPU)
     python -m monocopter.cfd2d.sweep2d validate --experiment CSV --run LABEL=FOLDER --outdir DIR
     python -m monocopter.cfd2d.sweep2d collect [--out DIR] [--section S] [--level L] --table CSV
@@ -290,6 +291,18 @@ def cmd_export(args) -> int:
     return 0
 
 
+def cmd_restore(args) -> int:
+    from ..paths import shown_path
+    from .run_records import restore_records
+    out = Path(args.out) if args.out else default_out(args.fidelity, args.gci_only)
+    src = Path(args.records)
+    if not src.is_dir():
+        raise InputError("--from", "records", args.records, "an existing folder of compact records")
+    written, kept = restore_records(src, out / "results", shown=shown_path)
+    print(f"{len(written)} results restored into {out / 'results'}, {len(kept)} already there")
+    return 0
+
+
 def cmd_envelope(args) -> int:
     import yaml
     cfg = load_config(args.config)
@@ -424,6 +437,12 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--gci-only", action="store_true", help="the GCI study's results folder")
     sp.add_argument("--to", required=True, help="destination folder, e.g. tables/cfd2d_runs/gci")
     sp.set_defaults(func=cmd_export)
+
+    sp = sub.add_parser("restore", help="put committed records back as results (resume after a new checkout)")
+    common(sp)
+    sp.add_argument("--gci-only", action="store_true", help="the GCI study's results folder")
+    sp.add_argument("--from", dest="records", required=True, help="folder of records, e.g. tables/cfd2d_runs/default")
+    sp.set_defaults(func=cmd_restore)
 
     sp = sub.add_parser("envelope", help="Re, alphas and flaps the config's vehicle needs (its hover RPM)")
     sp.set_defaults(func=cmd_envelope)
