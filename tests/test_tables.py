@@ -247,16 +247,16 @@ def test_finest_mesh_only_and_dropped_curve(tmp_path):
     coarse["cl"] += 0.5                         # a coarse mesh that is badly off
     coarse["case"] += "_L1"
     both = pd.concat([df, coarse], ignore_index=True)
-    # flap 10 on the production (fine) mesh: only 3 valid alphas left; the
-    # coarse points there must not stand in for the failed fine ones
-    sel = (both.flap_deg == 10) & (both.alpha_deg > -8) & (both.mesh_level == 2)
+    # flap 10 on the production (fine) mesh: only 2 valid alphas left (too few even for an
+    # increment curve); the coarse points there must not stand in for the failed fine ones
+    sel = (both.flap_deg == 10) & (both.alpha_deg > -9) & (both.mesh_level == 2)
     both.loc[sel, "status"] = "failed"
     both.loc[sel, ["cl", "cd", "cm"]] = np.nan
     _rewrite_polar(p, both)
     pol = fit.read_polar(p)
     assert pol.mesh_level == "2" and pol.n_other_mesh == len(df)
     f = fit.fit_polar(pol)
-    assert f.extra["dropped"] == [(4e4, 10.0, 3)]
+    assert f.extra["dropped"] == [(4e4, 10.0, 2)]
     np.testing.assert_allclose(np.degrees(f.flap_axis), [0, 20])
     a = np.radians(2.0)
     c = f.curves[(0, 0)]

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .fit import COEFFS, Polar, SectionFit, fit_curve
+from .fit import COEFFS, IncrementCurve, Polar, SectionFit, fit_curve, fit_increment
 
 REGIONS = ("attached", "stall", "post-stall")
 # the attached points that are not a sweep's first or last alpha (held out, those are extrapolations)
@@ -126,12 +126,16 @@ def leave_one_out(polar: Polar, fit: SectionFit) -> dict:
         sig = {c: polar.sigma[c][m][o] for c in COEFFS} if polar.sigma else None
         lab = regions(a, *stall_angles(curve))
         vals = {"cl": cl, "cd": cd, "cm": cm}
+        sparse = isinstance(curve, IncrementCurve)
         for k in range(a.size):
             keep = np.arange(a.size) != k
-            if keep.sum() < 5:
+            if keep.sum() < (2 if sparse else 5):
                 continue
-            c_k = fit_curve(curve.re, curve.flap, a[keep], cl[keep], cd[keep], cm[keep], fit.settings,
-                            lam=curve.lam, sigma=None if sig is None else {c: sig[c][keep] for c in COEFFS})
+            if sparse:      # its line refitted to the other points, over the same base curve
+                c_k = fit_increment(curve.re, curve.flap, a[keep], cl[keep], cd[keep], cm[keep], curve.base)
+            else:
+                c_k = fit_curve(curve.re, curve.flap, a[keep], cl[keep], cd[keep], cm[keep], fit.settings,
+                                lam=curve.lam, sigma=None if sig is None else {c: sig[c][keep] for c in COEFFS})
             rows["alpha"].append(a[k])
             rows["flap"].append(curve.flap)
             rows["re"].append(curve.re)
@@ -378,6 +382,14 @@ def write_report(out_dir, model, polar: Polar, fit: SectionFit, summary: dict, l
                   "", *_fmt_table(summary["leave_one_flap_out"]), "",
                   "This measures the evaluator's linear flap interpolation at twice the tabulated flap spacing; "
                   "with the shipped spacing the error is smaller (about a quarter, for a smooth flap dependence)."]
+    inc = [c for _, c in sorted(fit.curves.items()) if isinstance(c, IncrementCurve)]
+    if inc:
+        lines += ["", "Sweeps with too few alphas for a spline of their own, fitted as their base curve plus a "
+                  "least-squares straight line in alpha (held at its end values beyond the sweep's points; "
+                  "their leave-one-out rows above test that line): "
+                  + ", ".join(f"Re {c.re:.0f} flap {np.degrees(c.flap):+.1f} deg ({c.n_points} points at "
+                              f"{', '.join(f'{np.degrees(a):g}' for a in c.points_alpha)} deg, over Re "
+                              f"{c.base.re:.0f} flap {np.degrees(c.base.flap):+.1f} deg)" for c in inc)]
     if fit.extra.get("dropped"):
         lines += ["", "Curves left out (fewer than the minimum of valid CFD points; the evaluator interpolates "
                   "across them): " + ", ".join(f"Re {r:.0f} flap {f:+.1f} deg ({n} valid)" for r, f, n in fit.extra["dropped"])]

@@ -83,7 +83,10 @@ def build_table(polar_path, out_path, report_dir=None, settings: fitmod.FitSetti
                                                   float(np.degrees(c.alpha_hi)) + width],
                        "stall_alpha_deg": [None if a_m is None else float(np.degrees(a_m)),
                                            None if a_p is None else float(np.degrees(a_p))],
-                       "cd0_plate": c.cd0})
+                       "cd0_plate": c.cd0,
+                       **({"increment_over": {"re": c.base.re, "flap_deg": float(np.degrees(c.base.flap))},
+                           "increment_alpha_deg": [float(np.degrees(x)) for x in c.points_alpha]}
+                          if isinstance(c, fitmod.IncrementCurve) else {})})
     sc = polar.sidecar
     meta = {
         "section": polar.section,
@@ -97,7 +100,8 @@ def build_table(polar_path, out_path, report_dir=None, settings: fitmod.FitSetti
                    "outside": "flap and Re are clamped to these ranges; alpha is 360 deg periodic",
                    "curves": curves},
         "fit": {"method": "cubic smoothing spline in alpha per (Re, flap) curve (scipy make_smoothing_spline), "
-                          "C1 blend into a flat-plate normal-force model; evaluator: cubic Hermite in alpha, "
+                          "C1 blend into a flat-plate normal-force model; a sweep of 3-4 alphas is its base curve "
+                          "plus a least-squares straight line in alpha (increment_over); evaluator: cubic Hermite in alpha, "
                           "linear in flap and ln(Re)",
                 "settings": settings.to_dict(), "cd90": fit.cd90, "cd90_source": fit.cd90_source,
                 "xcp_k": fit.xcp_k, "xcp_source": fit.xcp_source,

@@ -138,7 +138,8 @@ class FitSettings:
     blend_width_deg: float = 10.0      # width of the C1 blend into the plate model
     alpha_step_deg: float = 0.5        # grid spacing over -180..180 deg
     cd90: float | None = None          # None: from the CFD (|alpha| >= 45 deg) or Hoerner's 1.98
-    min_points: int = 5                # fewest valid alphas for a curve to be fitted
+    min_points: int = 5                # fewest valid alphas for a curve to be fitted on its own
+    min_increment_points: int = 3      # fewer (but at least this many): fitted as an increment over a full curve
     weights: str = "equal"             # "equal", or "rms": 1/sigma^2, sigma = rms/sqrt(periods) (mean_uncertainty)
 
     def to_dict(self) -> dict:
@@ -167,6 +168,66 @@ class CurveFit:
         idx = COEFFS.index(coeff)
         plate = lambda a: highangle.plate_coefficients(a, cd90, self.cd0, xcp_k)[idx]  # noqa: E731
         return highangle.blend(alpha, self.fitted(coeff), self.alpha_lo, self.alpha_hi, width, plate)
+
+
+class _Increment:
+    """Least-squares straight line in alpha through a sparse sweep's differences from its
+    base curve, held at its end values outside the sweep's alpha range (no extrapolated
+    slope); callable like a scipy spline, ``(x, nu)``."""
+
+    def __init__(self, alpha, delta):
+        self.lo, self.hi = float(alpha.min()), float(alpha.max())
+        self.slope, self.offset = np.polyfit(alpha, delta, 1) if alpha.size >= 2 else (0.0, float(delta[0]))
+
+    def __call__(self, x, nu=0):
+        x = np.asarray(x, float)
+        if nu == 0:
+            return self.offset + self.slope * np.clip(x, self.lo, self.hi)
+        return np.where((x >= self.lo) & (x <= self.hi), self.slope, 0.0) if nu == 1 else np.zeros_like(x)
+
+
+@dataclass
+class IncrementCurve(CurveFit):
+    """A sweep with too few alphas for a spline of its own (a flap or Re at a few working
+    angles): its base curve plus a straight-line increment fitted to the differences at the
+    sweep's points.  Inside the base's CFD range the increment is the line (held at its end
+    values beyond the sweep's own points); beyond it the sum blends into the plate model as
+    any curve does.  The flap or Re effect is thus taken as varying linearly with alpha over
+    the working angles: the leave-one-out error of these points measures that model."""
+
+    base: CurveFit | None = None
+    points_alpha: tuple = ()          # the sweep's own alphas [rad]
+
+
+def _sum_spline(base_spl, inc):
+    return lambda x, nu=0: base_spl(x, nu) + inc(x, nu)
+
+
+def fit_increment(re: float, flap: float, alpha, cl, cd, cm, base: CurveFit) -> IncrementCurve:
+    """The IncrementCurve of one sparse sweep (alpha [rad]) over BASE."""
+    alpha = np.asarray(alpha, float)
+    data = {"cl": np.asarray(cl, float), "cd": np.asarray(cd, float), "cm": np.asarray(cm, float)}
+    splines = {}
+    for c in COEFFS:
+        inc = _Increment(alpha, data[c] - base.splines[c](alpha, 0))
+        splines[c] = _sum_spline(base.splines[c], inc)
+    a = np.linspace(base.alpha_lo, base.alpha_hi, 721)
+    cd0 = float(max(np.min(splines["cd"](a, 0)), 1e-4))
+    return IncrementCurve(re=float(re), flap=float(flap), alpha_lo=base.alpha_lo, alpha_hi=base.alpha_hi, cd0=cd0,
+                          splines=splines, lam={c: float("nan") for c in COEFFS}, n_points=int(alpha.size),
+                          base=base, points_alpha=tuple(float(x) for x in np.sort(alpha)))
+
+
+def base_for(re: float, flap: float, full: dict):
+    """The full curve a sparse sweep at (re, flap) is an increment over: the nearest flap at
+    the same Re, else the nearest Re (in ln Re) at the same flap; None if neither exists."""
+    same_re = [k for k in full if k[0] == re]
+    if same_re:
+        return full[min(same_re, key=lambda k: (abs(k[1] - flap), abs(k[1])))]
+    same_flap = [k for k in full if k[1] == flap]
+    if same_flap:
+        return full[min(same_flap, key=lambda k: abs(np.log(k[0] / re)))]
+    return None
 
 
 @dataclass
@@ -276,11 +337,11 @@ def fit_polar(polar: Polar, settings: FitSettings | None = None) -> SectionFit:
     else:
         n = int(np.sum(np.abs(polar.alpha) >= np.radians(30)))
         xcp = {"xcp_k": k, "xcp_source": f"least-squares fit to {n} CFD points at |alpha| >= 30 deg"}
-    fitted, dropped = {}, []
+    fitted, dropped, sparse = {}, [], []
     for re, fl in sorted(set(zip(polar.re, polar.flap))):
         m = (polar.re == re) & (polar.flap == fl)
         if m.sum() < max(settings.min_points, 5):
-            dropped.append((float(re), float(np.degrees(fl)), int(m.sum())))
+            (sparse if m.sum() >= max(settings.min_increment_points, 2) else dropped).append((re, fl))
             continue
         sig = {c: polar.sigma[c][m] for c in COEFFS} if polar.sigma else None
         c = fit_curve(re, fl, polar.alpha[m], polar.cl[m], polar.cd[m], polar.cm[m], settings, sigma=sig)
@@ -290,6 +351,16 @@ def fit_polar(polar: Polar, settings: FitSettings | None = None) -> SectionFit:
         fitted[(re, fl)] = c
     if not fitted:
         raise InputError(src, "alpha_deg", f"no (Re, flap) curve has {settings.min_points} valid points")
+    full = dict(fitted)
+    for re, fl in sparse:
+        m = (polar.re == re) & (polar.flap == fl)
+        base = base_for(re, fl, full)
+        if base is None:
+            dropped.append((re, fl))
+            continue
+        fitted[(re, fl)] = fit_increment(re, fl, polar.alpha[m], polar.cl[m], polar.cd[m], polar.cm[m], base)
+    dropped = [(float(re), float(np.degrees(fl)), int(((polar.re == re) & (polar.flap == fl)).sum()))
+               for re, fl in dropped]
     re_axis = np.unique([k[0] for k in fitted])
     flap_axis = np.unique([k[1] for k in fitted])
     curves, filled = {}, []
@@ -304,12 +375,27 @@ def fit_polar(polar: Polar, settings: FitSettings | None = None) -> SectionFit:
                 filled.append((float(re), float(np.degrees(fl)), "flap"))
             elif rs and min(rs) < re < max(rs):
                 filled.append((float(re), float(np.degrees(fl)), "re"))
+            elif (donor := _increment_donor(re, fl, fitted)) is not None:
+                # the flap's increment at the nearest Re that has it, added to this Re's curve
+                # at a flap both Re have (flap and Re effects taken as additive)
+                filled.append((float(re), float(np.degrees(fl)), f"flap increment at Re {donor[0]:g}"
+                               f" over flap {np.degrees(donor[1]):+g} deg"))
             else:
                 raise InputError(src, "flap_deg", f"no curve at Re={re:g}, flap={np.degrees(fl):g} deg and "
                                  "no neighbours to interpolate it from", "a rectangular (Re, flap) set of sweeps")
     return SectionFit(section=polar.section, re_axis=re_axis, flap_axis=flap_axis, curves=curves,
                       filled=filled, cd90=cd90, cd90_source=cd90_source, settings=settings,
                       extra={"dropped": dropped}, **xcp)
+
+
+def _increment_donor(re: float, fl: float, fitted: dict):
+    """(Re_k, flap_0): the nearest Re (ln Re) with a curve at FL and at a flap_0 that RE also
+    has (the flap nearest FL); None where there is none."""
+    for rk in sorted({r for r, f in fitted if f == fl and r != re}, key=lambda r: abs(np.log(r / re))):
+        common = [f for f in {f for r, f in fitted if r == re} if (rk, f) in fitted]
+        if common:
+            return rk, min(common, key=lambda f: abs(f - fl))
+    return None
 
 
 def alpha_grid(settings: FitSettings) -> np.ndarray:
@@ -335,6 +421,12 @@ def grid_data(fit: SectionFit, alpha: np.ndarray, fd_step: float = 1e-6) -> np.n
     for re, fl_deg, how in fit.filled:
         i = int(np.searchsorted(fit.re_axis, re))
         j = int(np.searchsorted(fit.flap_axis, np.radians(fl_deg) - 1e-12))
+        if how.startswith("flap increment"):
+            rk, f0 = _increment_donor(re, fit.flap_axis[j], {(c.re, c.flap): c for c in fit.curves.values()})
+            k = int(np.searchsorted(fit.re_axis, rk))
+            j0 = int(np.searchsorted(fit.flap_axis, f0 - 1e-12))
+            out[i, j] = out[i, j0] + out[k, j] - out[k, j0]
+            continue
         if how == "flap":
             have = [q for q in range(n_fl) if (i, q) in fit.curves]
             x, xs, ys = fit.flap_axis[j], fit.flap_axis[have], out[i, have]
