@@ -88,3 +88,14 @@ def test_too_few_points_or_no_base_is_dropped_not_guessed(tmp_path):
     fit = fitmod.fit_polar(_polar(tmp_path, [(25000, 0, FULL), (25000, 30, [0, 4]), (40000, 10, [0, 4, 8])]))
     assert {(r, round(f)) for r, f, _ in fit.extra["dropped"]} == {(25000, 30), (40000, 10)}
     assert list(fit.flap_axis) == [0.0]
+
+
+def test_a_held_out_miss_counts_as_within_the_cfd_uncertainty_only_inside_its_u95():
+    pred = {"region": np.array(["attached"] * 3 + ["stall"], dtype=object),
+            "cfd_cl": np.array([0.5, 0.5, 0.5, 1.0]), "loo_cl": np.array([0.51, 0.56, 0.60, 1.3]),
+            "u95_cl": np.array([0.001, 0.08, 0.05, 0.001]),
+            "cfd_cd": np.full(4, 0.05), "loo_cd": np.array([0.05, 0.06, 0.05, 0.2]), "u95_cd": np.full(4, 0.001)}
+    w = accuracy.misses_within_u95(pred)
+    # cl: 0.06 and 0.10 miss the 0.03 target; only the first lies inside its 0.08; the stall point is not counted
+    assert w["cl"] == {"misses": 2, "within_u95": 1}
+    assert w["cd"] == {"misses": 1, "within_u95": 0}

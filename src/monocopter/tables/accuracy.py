@@ -118,7 +118,7 @@ def _as_arrays(rows: dict) -> dict:
 def leave_one_out(polar: Polar, fit: SectionFit) -> dict:
     """Per-point LOO predictions: dict of arrays alpha, flap, re, region, cfd_<c>, loo_<c>."""
     width = np.radians(fit.settings.blend_width_deg)
-    rows = _prediction_rows(("alpha", "flap", "re", "region", "end"))
+    rows = _prediction_rows(("alpha", "flap", "re", "region", "end") + tuple("u95_" + c for c in COEFFS))
     for (i, j), curve in sorted(fit.curves.items()):
         a, cl, cd, cm = _curve_points(polar, curve.re, curve.flap)
         m = (polar.re == curve.re) & (polar.flap == curve.flap)
@@ -127,6 +127,7 @@ def leave_one_out(polar: Polar, fit: SectionFit) -> dict:
         lab = regions(a, *stall_angles(curve))
         vals = {"cl": cl, "cd": cd, "cm": cm}
         sparse = isinstance(curve, IncrementCurve)
+        u95 = {c: (polar.u95[c][m][o] if polar.u95 else np.full(a.size, np.nan)) for c in COEFFS}
         for k in range(a.size):
             keep = np.arange(a.size) != k
             if keep.sum() < (2 if sparse else 5):
@@ -144,6 +145,7 @@ def leave_one_out(polar: Polar, fit: SectionFit) -> dict:
             for c in COEFFS:
                 rows["cfd_" + c].append(vals[c][k])
                 rows["loo_" + c].append(float(c_k.value(c, np.array([a[k]]), fit.cd90, width, fit.xcp_k)[0]))
+                rows["u95_" + c].append(float(u95[c][k]))
     return _as_arrays(rows)
 
 
@@ -233,6 +235,7 @@ def accuracy(polar: Polar, fit: SectionFit) -> tuple[dict, dict, dict]:
                           f"extremum within {STALL_SEARCH_DEG:g} deg of 0, else where the lift slope falls below "
                           f"{STALL_SLOPE_FRACTION:g} x its value near 0 deg) / post-stall",
                "leave_one_out": summarize(loo),
+               "misses_within_cfd_u95": misses_within_u95(loo),
                "fit_residual": summarize(residuals(polar, fit)),
                "leave_one_flap_out": summarize(lfo) if lfo["alpha"].size else None}
     return summary, loo, lfo
@@ -264,13 +267,33 @@ def _misses(pred: dict, limit: int = 12) -> list[str]:
         err = pred["loo_" + c] - pred["cfd_" + c]
         tol = CL_TARGET if c == "cl" else cd_tolerance(pred["cfd_cd"])
         bad = np.where(m & (np.abs(err) > tol))[0]
+        u = pred.get("u95_" + c)
         for k in bad[:limit]:
+            uk = float(u[k]) if u is not None else float("nan")
             out.append(f"- {c}: Re {pred['re'][k]:.0f}, flap {np.degrees(pred['flap'][k]):+.1f} deg, "
                        f"alpha {np.degrees(pred['alpha'][k]):+.2f} deg: CFD {pred['cfd_' + c][k]:.4f}, "
                        f"held-out {pred['loo_' + c][k]:.4f}"
+                       + (f"; the CFD mean's u95 {uk:.4f}: the miss is {abs(err[k]) / uk:.1f} x u95"
+                          + (", within it" if abs(err[k]) <= uk else "") if np.isfinite(uk) and uk > 0 else
+                          "; the CFD mean states no u95")
                        + (" (sweep end: extrapolated)" if pred.get("end") is not None and pred["end"][k] else ""))
         if bad.size > limit:
             out.append(f"- {c}: ... and {bad.size - limit} more")
+    return out
+
+
+def misses_within_u95(pred: dict) -> dict:
+    """Per coefficient: attached held-out misses (beyond the target) and how many of them lie
+    within the CFD point's own 95 % half-width (the 'or' of the accuracy target)."""
+    out = {}
+    m = pred["region"] == "attached"
+    for c in ("cl", "cd"):
+        err = np.abs(pred["loo_" + c] - pred["cfd_" + c])
+        tol = CL_TARGET if c == "cl" else cd_tolerance(pred["cfd_cd"])
+        bad = m & (err > tol)
+        u = pred.get("u95_" + c)
+        within = bad & (err <= u) if u is not None else np.zeros_like(bad)
+        out[c] = {"misses": int(bad.sum()), "within_u95": int(np.sum(within))}
     return out
 
 
@@ -364,7 +387,13 @@ def write_report(out_dir, model, polar: Polar, fit: SectionFit, summary: dict, l
                   "where the held-out point is an extrapolation):" if met_int else
                   "**not met** at every point; misses:")), ""]
     if not met:
-        lines += _misses(loo) + ["", "Where a miss sits at the end of a sweep it is an extrapolation through "
+        w = summary["misses_within_cfd_u95"]
+        lines += _misses(loo) + ["", "Against the CFD's own statistical uncertainty: "
+                                 + "; ".join(f"{w[c]['within_u95']} of the {w[c]['misses']} {c} misses lie within "
+                                             f"their point's u95" for c in ("cl", "cd") if w[c]["misses"])
+                                 + " (the 95 % half-width of each time mean; the grid's error, the GCI study's, "
+                                   "comes on top)."]
+        lines += ["", "Where a miss sits at the end of a sweep it is an extrapolation through "
                                  "the blend (the point's neighbour on one side is missing); in the interior it "
                                  "means the curve changes faster than the alpha spacing resolves, or the CFD "
                                  "point is noisy (unsteady averages)."]

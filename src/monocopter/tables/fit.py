@@ -51,6 +51,7 @@ class Polar:
     mesh_level: str
     n_other_mesh: int = 0
     sigma: dict = field(default_factory=dict)   # coefficient -> uncertainty of each mean (fit weights 1/sigma^2)
+    u95: dict = field(default_factory=dict)     # coefficient -> the CFD's 95 % half-width of each mean (NaN: none)
 
 
 # floors of the uncertainty of a time average (converged rows have ~zero rms)
@@ -118,14 +119,16 @@ def read_polar(path) -> Polar:
     n_unsteady = int((df["status"] == "unsteady").sum())
     for c in COEFFS:
         df["sigma_" + c] = mean_uncertainty(df, c)
-    # duplicate runs of the same case at the same mesh: their mean
+        df["u95_" + c] = df[c + "_u95"].astype(float) if c + "_u95" in df else np.nan
+    # duplicate runs of the same case at the same mesh: their mean (and the mean of their half-widths)
     g = df.groupby(["re", "flap_deg", "alpha_deg"], as_index=False)[
-        list(COEFFS) + ["sigma_" + c for c in COEFFS]].mean()
+        list(COEFFS) + ["sigma_" + c for c in COEFFS] + ["u95_" + c for c in COEFFS]].mean()
     return Polar(section=sidecar["section"], path=path, sidecar_path=polar_format.sidecar_path(path), sidecar=sidecar,
                  re=g["re"].to_numpy(float), flap=np.radians(g["flap_deg"].to_numpy(float)),
                  alpha=np.radians(g["alpha_deg"].to_numpy(float)),
                  cl=g["cl"].to_numpy(float), cd=g["cd"].to_numpy(float), cm=g["cm"].to_numpy(float),
                  sigma={c: g["sigma_" + c].to_numpy(float) for c in COEFFS},
+                 u95={c: g["u95_" + c].to_numpy(float) for c in COEFFS},
                  n_rows=int(at_best.sum()), n_failed=n_failed, n_unsteady=n_unsteady, mesh_level="/".join(levels),
                  n_other_mesh=n_other_mesh)
 
