@@ -294,3 +294,17 @@ def test_cli_bad_table_is_one_line(tmp_path, capsys):
                  "--inflow", INFLOW]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("monocopter calibrate: error:") and "\n" not in err and "none.csv" in err
+
+
+def test_cross_validation_in_parallel_gives_the_serial_answer(synthetic_table, vehicle, models):
+    """The splits are independent fits; forked workers must give exactly the serial records."""
+    from monocopter.calibrate.crossval import cross_validate
+    from monocopter.calibrate.fit import fit_states, load_training
+    states = load_training(synthetic_table, vehicle, ("ok",))[0]
+    states = states.subset(np.isin(states.cases, ["rpm-00", "rpm-02", "feather-04", "feather-07"]))  # 4 fits
+    start = fit_states(models, states).fit
+    serial = cross_validate(models, states, start=start, jobs=1)
+    parallel = cross_validate(models, states, start=start, jobs=2)
+    assert list(serial) == list(parallel) and len(serial) == 4 + 2
+    assert sum("skipped" in v for v in serial.values()) == 2          # two-state sweeps: too few to train
+    assert json.dumps(serial, sort_keys=True, default=str) == json.dumps(parallel, sort_keys=True, default=str)

@@ -21,13 +21,13 @@ rule calibrate:
         f"{BENCH}/calibrate.tsv"
     conda:
         "../envs/monocopter.yaml"
-    threads: 1
+    threads: 2
     resources:
         mem_mb=3000,
         runtime=60,
     shell:
         "MONOCOPTER_TABLES={params.tables:q} {params.py:q} -m monocopter calibrate --vehicle {input.vehicle:q} "
-        "--table {input.cfd:q} --out {output.record:q} > {output.text:q} 2> {log:q}"
+        "--table {input.cfd:q} --jobs {threads} --out {output.record:q} > {output.text:q} 2> {log:q}"
 
 
 rule trim_band:
@@ -81,10 +81,10 @@ rule ship_calibration:
         f"{BENCH}/ship_calibration.tsv"
     conda:
         "../envs/monocopter.yaml"
-    threads: 1
+    threads: 2
     resources:
         mem_mb=3000,
         runtime=60,
     shell:
-        "{params.py:q} -m monocopter calibrate --vehicle {input.vehicle:q} --table {input.cfd:q} "
+        "{params.py:q} -m monocopter calibrate --vehicle {input.vehicle:q} --table {input.cfd:q} --jobs {threads} "
         "--out {params.record:q} > {output.text:q} 2> {log:q}"

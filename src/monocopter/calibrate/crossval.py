@@ -51,10 +51,30 @@ def evaluate_table(models, fitted, states: States, trained: set) -> list[dict]:
                       lambda c: "train" if c in trained else "held-out")
 
 
-def cross_validate(models, states: States, start=None) -> dict:
-    """{split name: {"correction", "std", "rows": per-state records of the test states}};
-    start: the full fit, where each leave-one-out fit begins (fit.fit_correction)."""
+_SHARED: dict = {}      # what forked split workers read (models hold compiled kernels: not pickled)
+
+
+def _run_split(name: str, mask) -> dict:
     from .fit import fit_states
+    models, states, start = _SHARED["models"], _SHARED["states"], _SHARED["start"]
+    train, test = states.subset(mask), states.subset(~mask)
+    if len(train) < 3:
+        return {"skipped": f"{len(train)} training states"}
+    # leave-one-out begins at the full fit (one state less barely moves it); a held-out
+    # sweep begins at the prior, so nothing learnt from the tested sweep steers its fit
+    fitted = fit_states(models, train, start=start if name.startswith("loo:") else None)
+    return {"correction": fitted.correction.as_dict(), "std": parameter_std(fitted),
+            "rows": state_rows(test, predict(models, fitted, test), name, lambda c: "held-out")}
+
+
+def cross_validate(models, states: States, start=None, jobs: int | None = None) -> dict:
+    """{split name: {"correction", "std", "rows": per-state records of the test states}};
+    start: the full fit, where each leave-one-out fit begins (fit.fit_correction).  The splits
+    are independent fits: ``jobs`` processes (default: the cores this process may use) run them
+    side by side, forked so that they share the models; the result does not depend on jobs."""
+    import multiprocessing
+    import os
+    from concurrent.futures import ProcessPoolExecutor
     splits = {}
     for i, case in enumerate(states.cases):
         mask = np.ones(len(states), bool)
@@ -65,18 +85,16 @@ def cross_validate(models, states: States, start=None) -> dict:
         for train in sweeps:
             test = [s for s in sweeps if s != train][0]
             splits[f"sweep:{train}->{test}"] = (states.frame["sweep"] == train).to_numpy()
-    out = {}
-    for name, mask in splits.items():
-        train, test = states.subset(mask), states.subset(~mask)
-        if len(train) < 3:
-            out[name] = {"skipped": f"{len(train)} training states"}
-            continue
-        # leave-one-out begins at the full fit (one state less barely moves it); a held-out
-        # sweep begins at the prior, so nothing learnt from the tested sweep steers its fit
-        fitted = fit_states(models, train, start=start if name.startswith("loo:") else None)
-        out[name] = {"correction": fitted.correction.as_dict(), "std": parameter_std(fitted),
-                     "rows": state_rows(test, predict(models, fitted, test), name, lambda c: "held-out")}
-    return out
+    jobs = max(1, min(len(splits), jobs if jobs is not None else len(os.sched_getaffinity(0))))
+    _SHARED.update(models=models, states=states, start=start)
+    try:
+        if jobs == 1:
+            return {name: _run_split(name, mask) for name, mask in splits.items()}
+        with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork")) as pool:
+            futures = {name: pool.submit(_run_split, name, mask) for name, mask in splits.items()}
+            return {name: f.result() for name, f in futures.items()}
+    finally:
+        _SHARED.clear()
 
 
 def parameter_std(fitted) -> dict:

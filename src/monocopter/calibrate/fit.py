@@ -149,7 +149,7 @@ def load_training(table, vehicle, statuses=("ok",)):
     return states, prov, path, df
 
 
-def fit(table, vehicle, inflow: str, crossval: bool = True, statuses=("ok",)) -> dict:
+def fit(table, vehicle, inflow: str, crossval: bool = True, statuses=("ok",), jobs: int | None = None) -> dict:
     """The calibration record (record.py) of `vehicle` with the named quasi-steady inflow model,
     fitted to the rows of the CFD table with one of `statuses`; the table's other non-failed rows
     (e.g. not periodic) are evaluated as held-out states only."""
@@ -166,6 +166,6 @@ def fit(table, vehicle, inflow: str, crossval: bool = True, statuses=("ok",)) ->
     fitted = fit_states(models, states)
     everything = table_states(df, vehicle.name)
     evaluation = evaluate_table(models, fitted, everything, set(states.cases))
-    cv = cross_validate(models, states, start=fitted.fit) if crossval else None
+    cv = cross_validate(models, states, start=fitted.fit, jobs=jobs) if crossval else None
     return make_record(vehicle, inflow, path, prov, section_model_sources(models.base), states, fitted,
                        evaluation, cv)

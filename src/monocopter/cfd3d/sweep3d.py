@@ -329,10 +329,35 @@ def collect(cfg: dict, fidelity: str, results: Path, out: Path, allow_missing: b
     return write_table(rows, prov, table_path(out, fidelity))
 
 
+def restore(cfg: dict, fidelity: str, records: Path, out: Path) -> tuple[list[Path], list[Path]]:
+    """Put the committed result.json of each finished case (tables/cfd3d_runs/<level>/<case>.json)
+    back as <out>/<case>/result.json, so that the workflow and `run` skip it on a new checkout.
+    Only files named after a case of the fidelity are taken (the name is checked against the
+    case list before it becomes a path); a result already there is kept.  Restore after the
+    solver is built: the new file's time stamp is what tells Snakemake the case is done."""
+    from ..atomic import write_text
+    cases = expand_cases(cfg, fidelity)
+    written, kept = [], []
+    for f in sorted(Path(records).glob("*.json")):
+        if f.stem not in cases:
+            continue
+        rec = json.loads(f.read_text())
+        if rec.get("case") != f.stem or "status" not in rec or "force_w_N" not in rec:
+            raise MonocopterError(f"{f}: not a result.json of case {f.stem} (its 'case', 'status', 'force_w_N')")
+        target = Path(out) / f.stem / "result.json"
+        if target.exists():
+            kept.append(target)
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        write_text(target, f.read_text())
+        written.append(target)
+    return written, kept
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m monocopter.cfd3d.sweep3d", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("list", "case", "collect", "run"):
+    for name in ("list", "case", "collect", "run", "restore"):
         p = sub.add_parser(name)
         p.add_argument("--config", default=None, help="sweep configuration (default config/cfd3d.yaml)")
         p.add_argument("--fidelity", default="quick", help="quick, default or paper")
@@ -346,6 +371,10 @@ def main(argv=None) -> int:
                            help="run on this mesh level instead of the fidelity's (the GCI's finer levels)")
         if name == "case":
             p.add_argument("--case", required=True)
+        if name == "restore":
+            p.add_argument("--from", dest="records", required=True,
+                           help="folder of committed results, e.g. tables/cfd3d_runs/default")
+            p.add_argument("--out", default=None, help="results folder (default results/cfd3d/<fidelity>)")
         if name == "collect":
             p.add_argument("--results", default=None, help="default results/cfd3d/<fidelity>")
             p.add_argument("--out", default="tables/cfd3d")
@@ -369,6 +398,11 @@ def main(argv=None) -> int:
                                 a.keep_fields, a.mesh)
                     bar.say(f"{cid}: {r['status']} ({r['reason']}) F_w={np.round(r['force_w_N'], 5).tolist()} N")
                     bar.advance()
+        elif a.cmd == "restore":
+            if not Path(a.records).is_dir():
+                raise InputError("--from", "records", a.records, "an existing folder of result.json copies")
+            w, k = restore(cfg, a.fidelity, Path(a.records), Path(a.out or default_out))
+            print(f"{len(w)} results restored, {len(k)} already there")
         elif a.cmd == "collect":
             c, j = collect(cfg, a.fidelity, Path(a.results or default_out), Path(a.out), a.allow_missing, a.gci)
             print(f"wrote {c} and {j}")

@@ -19,6 +19,8 @@ def register(sub) -> None:
                    help="the record to write (default tables/calibration/<vehicle>.json)")
     p.add_argument("--no-crossval", action="store_true",
                    help="skip leave-one-state-out and the held-out sweeps (faster)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="processes for the cross-validation's fits (default: every core this process may use)")
     p.add_argument("--json", action="store_true", help="print the record as JSON instead of the tables")
     p.set_defaults(func=run)
 
@@ -30,16 +32,19 @@ def run(args) -> int:
     from ..calibrate.fit import fit
     from ..calibrate.record import write_record
     from ..cfd3d.force_table import find_table
+    from ..errors import InputError
     from ..interrupts import safe_interrupts
     from ..paths import tables_dir
     from ..vehicle import load_vehicle
 
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError("calibrate", "--jobs", str(args.jobs), ">= 1")
     v = load_vehicle(args.vehicle)
     out = Path(args.out) if args.out else tables_dir() / "calibration" / f"{v.name}.json"
     check_writable_folder(out.parent, "--out")
     table = Path(args.table) if args.table else find_table()
     with safe_interrupts():
-        rec = fit(table, v, args.inflow, crossval=not args.no_crossval)
+        rec = fit(table, v, args.inflow, crossval=not args.no_crossval, jobs=args.jobs)
     write_record(rec, out)
     if args.json:
         print_json(rec)

@@ -1,4 +1,4 @@
-"""Compact 2-D records: export from a result, restore back, and a sweep that skips restored cases."""
+"""Committed per-case records: 2-D export and restore (a sweep skips restored cases), and the 3-D restore."""
 import json
 import shutil
 from pathlib import Path
@@ -92,3 +92,27 @@ def test_the_sweep_skips_a_restored_case(tmp_path, monkeypatch):
     case = {k: rec[k] for k in ("section", "re", "flap_deg", "alpha_deg", "mesh_level")}
     got = sweep2d.run_one(case, "default", tmp_path / "out", sweep2d.load_config())
     assert got["cl"] == rec["cl"] and Path(tmp_path / "out" / "results" / src.name).exists()
+
+
+def test_the_3d_restore_takes_only_the_fidelitys_cases_and_keeps_what_is_there(tmp_path):
+    from monocopter.cfd3d import sweep3d
+    from monocopter.errors import MonocopterError
+    cfg = sweep3d.load_config()
+    shipped = project_root() / "tables" / "cfd3d_runs" / "default"
+    recs = tmp_path / "recs"
+    recs.mkdir()
+    for f in sorted(shipped.glob("*.json"))[:2]:
+        shutil.copy(f, recs / f.name)
+    (recs / "not-a-case.json").write_text("{}")             # a stray file is not a case: skipped
+    written, kept = sweep3d.restore(cfg, "default", recs, tmp_path / "out")
+    assert sorted(p.parent.name for p in written) == sorted(f.stem for f in sorted(shipped.glob("*.json"))[:2])
+    assert not (tmp_path / "out" / "not-a-case").exists()
+    assert json.loads(written[0].read_text()) == json.loads((recs / f"{written[0].parent.name}.json").read_text())
+    written2, kept2 = sweep3d.restore(cfg, "default", recs, tmp_path / "out")
+    assert not written2 and len(kept2) == 2
+    bad = next(iter(sorted(shipped.glob("*.json"))))
+    rec = json.loads(bad.read_text())
+    rec["case"] = "something-else"
+    (recs / bad.name).write_text(json.dumps(rec))
+    with pytest.raises(MonocopterError, match="not a result.json"):
+        sweep3d.restore(cfg, "default", recs, tmp_path / "out2")
