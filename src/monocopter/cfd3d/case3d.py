@@ -426,23 +426,20 @@ def _prepare_resume(spec: CaseSpec, case_dir: Path, t_resume: float) -> None:
         _run(["decomposePar", "-force", "-time", f"{t_resume:.8g}"], case_dir, "decomposePar")
 
 
-def written_flow_times(folder: Path) -> list[float]:
-    """Times after 0 at which a case (or processor) folder holds a flow, U and p, in increasing order."""
-    from ..foam.times import time_dirs
-    return [t for t, d in time_dirs(folder) if t > 0 and (d / "U").is_file() and (d / "p").is_file()]
-
-
 def map_start_fields(case_dir: Path, source_case: Path) -> float:
-    """Put the flow of a steady solve of the same state (steady3d) into case_dir's time 0:
-    mapFields -consistent -mapMethod mapNearest from the source's latest written time: exact on
-    the same mesh, the nearest source cell's values on another mesh of the family (the same domain
-    and patches).  The time 0 boundary conditions stay the case's own.  Returns the source time
-    (iterations)."""
+    """Put the flow of a steady solve of the same case (steady3d, the same mesh) into case_dir's
+    time 0: mapFields -consistent -mapMethod mapNearest (exact on the same mesh) from the source's latest written time.
+    The time 0 boundary conditions stay the case's own.  Returns the source time (iterations)."""
+    from ..foam.times import time_dirs
     source_case = Path(source_case).resolve()
-    times = written_flow_times(source_case)
+
+    def flow_times():
+        return [t for t, d in time_dirs(source_case) if t > 0 and (d / "U").is_file() and (d / "p").is_file()]
+
+    times = flow_times()
     if not times and list(source_case.glob("processor*")):
         _run(["reconstructPar", "-latestTime"], source_case, "reconstructPar-start")
-        times = written_flow_times(source_case)
+        times = flow_times()
     if not times:
         raise RuntimeError(f"{source_case}: no written U and p to start the transient from")
     _run(["mapFields", str(source_case), "-consistent", "-mapMethod", "mapNearest", "-sourceTime", f"{times[-1]:.8g}"],

@@ -162,14 +162,31 @@ def resume_iteration(spec: case3d.CaseSpec, case_dir: Path) -> int | None:
     return int(round(times[-1]))
 
 
-def flow_times(source: Path) -> list[float]:
-    """The written flows of a steady case folder (case3d.written_flow_times); an InputError naming
-    --init-from if it has none."""
-    times = case3d.written_flow_times(source) or case3d.written_flow_times(Path(source) / "processor0")
-    if not (Path(source) / "system" / "controlDict").is_file() or not times:
+def flow_times(source: Path) -> list:
+    """(time, folder) of the written flows of a steady case folder; an InputError if it has none."""
+    from ..foam.times import time_dirs
+    source = Path(source)
+    times = [(t, d) for t, d in time_dirs(source) if t > 0 and (d / "U").is_file()]
+    if not times:       # a solve run on several processes writes its flow per processor
+        times = [(t, d) for t, d in time_dirs(source / "processor0") if t > 0 and (d / "U").is_file()]
+    if not (source / "system" / "controlDict").is_file() or not times:
         raise InputError("--init-from", "init_from", str(source),
                          "a steady case folder (<case>/steady) with a written flow, run with --keep-fields")
     return times
+
+
+def initial_flow_from(case_dir: Path, source: Path, nice: int = 10, timeout: float | None = None) -> str:
+    """Map the last written flow of SOURCE (a settled steady solve of the same state on another
+    mesh of the family: the same domain and patches) onto case_dir's time 0 (mapFields
+    -consistent).  SIMPLE converges to the same steady state from any start; starting from the
+    coarser level's converged flow skips the start-up transient that takes most of a fine level's
+    iterations.  Returns the source time mapped."""
+    source = Path(source).resolve()
+    times = flow_times(source)
+    parallel = ["-parallelSource"] if times[-1][1].parent.name.startswith("processor") else []
+    case3d._run(["mapFields", str(source), "-consistent", "-sourceTime", "latestTime", "-mapMethod", "mapNearest"]
+                + parallel, case_dir, "mapFields", nice=nice, timeout=timeout)
+    return f"{times[-1][0]:g}"
 
 
 def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10,
@@ -183,7 +200,7 @@ def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10
     first check where settled_early says so; facts["iterations_run"] says where it ended.
     A folder holding an earlier solve of the same case (resume_iteration) goes on from its last
     written iteration instead of starting afresh (`resumed_from_iteration`).  ``init_from``: a
-    fresh solve starts from that steady folder's flow (case3d.map_start_fields; `initialised_from`)."""
+    fresh solve starts from that steady folder's flow (initial_flow_from; `initialised_from`)."""
     def cpu():
         r = resource.getrusage(resource.RUSAGE_CHILDREN)
         return r.ru_utime + r.ru_stime
@@ -200,11 +217,8 @@ def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10
         facts["initialised_from"] = None
         if init_from is not None:
             from ..paths import shown_path
-            # SIMPLE converges to the same steady state from any start; from the coarser level's
-            # settled flow it skips the start-up that takes most of a fine level's iterations
-            flow_times(init_from)
-            t = case3d.map_start_fields(case_dir, init_from)
-            facts["initialised_from"] = {"folder": shown_path(init_from), "iteration": f"{t:g}"}
+            t = initial_flow_from(case_dir, init_from, nice=nice, timeout=timeout)
+            facts["initialised_from"] = {"folder": shown_path(init_from), "iteration": t}
         (case_dir / case3d.CASE_FACTS).write_text(json.dumps(facts, indent=1))
         facts["resumed_from_iteration"] = None
     else:
