@@ -223,24 +223,3 @@ def test_an_attempt_whose_flow_was_not_kept_is_solved_again_for_a_start_from_it(
     r = sweep3d.run_one(cfg, "steadytest", "rpm-00", tmp_path)
     assert r["status"] != "failed", r["reason"]
     assert r["start"]["from"] == "steady" and r["spec"]["revolutions"] == 0.4
-
-
-def test_a_steady_solve_started_from_a_settled_flow_takes_that_flow_as_its_initial_field(tmp_path):
-    """--init-from: the last written flow of an earlier solve of the state (fam1's, for a finer
-    level) is mapped onto the new case's time 0 (mapFields -consistent, nearest cell; here the
-    same tiny mesh, so the map is an exact copy) and recorded; the solve then runs from it."""
-    spec = case3d.CaseSpec(mesh="tiny", rpm=600, feather_deg=5, solver="pimpleFoam-MRF")
-    src = tmp_path / "src"
-    steady3d.solve(spec, src, 100)
-    mapped = steady3d.solve(spec, tmp_path / "mapped", 10, init_from=src)
-    assert mapped["initialised_from"]["iteration"] == "100" and mapped["error"] is None
-    assert mapped["iterations_run"] == 10
-
-    def internal(path):
-        text = path.read_text()
-        return text[text.index("internalField"):text.index("boundaryField")]
-    for field in ("U", "p"):
-        assert internal(tmp_path / "mapped" / "0" / field) == internal(src / "100" / field), field
-    assert internal(tmp_path / "mapped" / "0" / "U") != internal(src / "0" / "U")     # not the start from rest
-    with pytest.raises(InputError, match="init_from"):
-        steady3d.flow_times(tmp_path / "nothing-here")

@@ -162,36 +162,8 @@ def resume_iteration(spec: case3d.CaseSpec, case_dir: Path) -> int | None:
     return int(round(times[-1]))
 
 
-def flow_times(source: Path) -> list:
-    """(time, folder) of the written flows of a steady case folder; an InputError if it has none."""
-    from ..foam.times import time_dirs
-    source = Path(source)
-    times = [(t, d) for t, d in time_dirs(source) if t > 0 and (d / "U").is_file()]
-    if not times:       # a solve run on several processes writes its flow per processor
-        times = [(t, d) for t, d in time_dirs(source / "processor0") if t > 0 and (d / "U").is_file()]
-    if not (source / "system" / "controlDict").is_file() or not times:
-        raise InputError("--init-from", "init_from", str(source),
-                         "a steady case folder (<case>/steady) with a written flow, run with --keep-fields")
-    return times
-
-
-def initial_flow_from(case_dir: Path, source: Path, nice: int = 10, timeout: float | None = None) -> str:
-    """Map the last written flow of SOURCE (a settled steady solve of the same state on another
-    mesh of the family: the same domain and patches) onto case_dir's time 0 (mapFields
-    -consistent).  SIMPLE converges to the same steady state from any start; starting from the
-    coarser level's converged flow skips the start-up transient that takes most of a fine level's
-    iterations.  Returns the source time mapped."""
-    source = Path(source).resolve()
-    times = flow_times(source)
-    parallel = ["-parallelSource"] if times[-1][1].parent.name.startswith("processor") else []
-    case3d._run(["mapFields", str(source), "-consistent", "-sourceTime", "latestTime", "-mapMethod", "mapNearest"]
-                + parallel, case_dir, "mapFields", nice=nice, timeout=timeout)
-    return f"{times[-1][0]:g}"
-
-
 def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10,
-          timeout: float | None = None, settings: SteadySettings | None = None,
-          init_from: Path | None = None) -> dict:
+          timeout: float | None = None, settings: SteadySettings | None = None) -> dict:
     """Build, mesh and run the steady case; run facts with CPU and wall times and `error`
     (a solver crash or timeout is returned, not raised, as case3d.run_case does).
 
@@ -199,8 +171,7 @@ def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10
     iterations, each restarting from the last written one (exact for SIMPLE), and stops at the
     first check where settled_early says so; facts["iterations_run"] says where it ended.
     A folder holding an earlier solve of the same case (resume_iteration) goes on from its last
-    written iteration instead of starting afresh (`resumed_from_iteration`).  ``init_from``: a
-    fresh solve starts from that steady folder's flow (initial_flow_from; `initialised_from`)."""
+    written iteration instead of starting afresh (`resumed_from_iteration`)."""
     def cpu():
         r = resource.getrusage(resource.RUSAGE_CHILDREN)
         return r.ru_utime + r.ru_stime
@@ -214,11 +185,6 @@ def solve(spec: case3d.CaseSpec, case_dir: Path, iterations: int, nice: int = 10
         facts = build_steady_case(spec, case_dir, iterations)
         facts["cells"] = case3d.mesh_case(case_dir, timeout=timeout, nice=nice)
         case3d.write_initial_velocity(case_dir, spec.omega, "pimpleFoam-MRF")   # topoSet: the MRF zone
-        facts["initialised_from"] = None
-        if init_from is not None:
-            from ..paths import shown_path
-            t = initial_flow_from(case_dir, init_from, nice=nice, timeout=timeout)
-            facts["initialised_from"] = {"folder": shown_path(init_from), "iteration": t}
         (case_dir / case3d.CASE_FACTS).write_text(json.dumps(facts, indent=1))
         facts["resumed_from_iteration"] = None
     else:

@@ -123,7 +123,7 @@ def steady_settings(cfg: dict, fidelity: str):
 
 def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | None = None,
             solver: str | None = None, timeout: float | None = None, keep_fields: bool = False,
-            mesh: str | None = None, init_from: Path | None = None) -> dict:
+            mesh: str | None = None) -> dict:
     """Run one case and write <out>/<case_id>/result.json; returns the result.
 
     A level with a `steady` block solves the state with SIMPLE first (steady3d, folder
@@ -134,9 +134,6 @@ def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | Non
     from ..atomic import write_text
     from ..vehicle import load_vehicle, vehicle_fingerprint
     sweep, spec = case_spec(cfg, fidelity, case_id, nprocs, solver, mesh)
-    if init_from is not None:
-        from .steady3d import flow_times
-        flow_times(init_from)      # a bad folder is an error before anything is written
     fingerprint = vehicle_fingerprint(spec.vehicle)   # the definition this case's geometry came from
     fid = fidelity_settings(cfg, fidelity)
     vehicle = load_vehicle(spec.vehicle)
@@ -163,8 +160,7 @@ def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | Non
     if steady is not None and attempt is None:
         from . import steady3d
         try:
-            facts = steady3d.solve(spec, sdir, steady.iterations, timeout=timeout, settings=steady,
-                                   init_from=init_from)
+            facts = steady3d.solve(spec, sdir, steady.iterations, timeout=timeout, settings=steady)
         except (RuntimeError, FileNotFoundError, subprocess.TimeoutExpired) as exc:
             facts = {"error": str(exc), "cells": None, "wall_time_s": None}
         it, F, M = forces3d.read_history(sdir, facts)
@@ -175,8 +171,7 @@ def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | Non
                    "iterations": int(it[-1]) if len(it) else 0}
         if a.status == "ok":
             result = {**head, **_loads(a, spec), "method": "steady", "solver_run": "simpleFoam-MRF",
-                      "settings": asdict(steady), "initialised_from": facts.get("initialised_from"),
-                      "t_end_s": None, "cells": facts.get("cells"),
+                      "settings": asdict(steady), "t_end_s": None, "cells": facts.get("cells"),
                       "wall_time_s": facts.get("wall_time_s"), "cpu_s": facts.get("cpu_s"), "resumed_from_s": None,
                       "history": _thin(it, F, M, "iteration")}
             write_text(root / "result.json", json.dumps(result, indent=1))   # the workflow's resume trusts a whole file
@@ -376,9 +371,6 @@ def main(argv=None) -> int:
                            help="run on this mesh level instead of the fidelity's (the GCI's finer levels)")
         if name == "case":
             p.add_argument("--case", required=True)
-            p.add_argument("--init-from", default=None, metavar="DIR",
-                           help="start SIMPLE from this steady folder's flow (the same state on a coarser level, "
-                                "run with --keep-fields), mapped onto this mesh")
         if name == "restore":
             p.add_argument("--from", dest="records", required=True,
                            help="folder of committed results, e.g. tables/cfd3d_runs/default")
@@ -396,7 +388,7 @@ def main(argv=None) -> int:
             print("\n".join(expand_cases(cfg, a.fidelity)))
         elif a.cmd == "case":
             r = run_one(cfg, a.fidelity, a.case, Path(a.out or default_out), a.nprocs, a.solver, a.timeout, a.keep_fields,
-                        a.mesh, Path(a.init_from) if a.init_from else None)
+                        a.mesh)
             print(f"{a.case}: {r['status']} ({r['reason']}) F_w={np.round(r['force_w_N'], 5).tolist()} N")
         elif a.cmd == "run":
             cases = expand_cases(cfg, a.fidelity)
