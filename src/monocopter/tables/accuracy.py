@@ -274,7 +274,8 @@ def _misses(pred: dict, limit: int = 12) -> list[str]:
                        f"alpha {np.degrees(pred['alpha'][k]):+.2f} deg: CFD {pred['cfd_' + c][k]:.4f}, "
                        f"held-out {pred['loo_' + c][k]:.4f}"
                        + (f"; the CFD mean's u95 {uk:.4f}: the miss is {abs(err[k]) / uk:.1f} x u95"
-                          + (", within it" if abs(err[k]) <= uk else "") if np.isfinite(uk) and uk > 0 else
+                          + (", within it" if abs(err[k]) <= uk else "") if np.isfinite(uk) and uk > 1e-9 else
+                          "; a steady CFD value (no averaging uncertainty)" if np.isfinite(uk) else
                           "; the CFD mean states no u95")
                        + (" (sweep end: extrapolated)" if pred.get("end") is not None and pred["end"][k] else ""))
         if bad.size > limit:
