@@ -69,7 +69,10 @@ fidelity:
       - {re: [12000, 53000], flaps_deg: [0], alphas_deg: [0, 4, 8]}
     mesh_level: 2
     solver: {simple_iterations: 1500}
-    run: {pimple_t_min: 10.0, pimple_chunk: 5.0, pimple_t_max: 20.0, min_periods: 2, verify_steady_t: 6.0}
+    # wall limit: a guard against a hung solver, not a cost cap: level-2 cases take 400-730 CPU s,
+    # and with more jobs than cores (a 3-D case beside the sweep) flap -30 deg hit the default 1,800 s
+    run: {pimple_t_min: 10.0, pimple_chunk: 5.0, pimple_t_max: 20.0, min_periods: 2, verify_steady_t: 6.0,
+          wall_limit_s: 7200.0}
   paper:                        # the rest of the envelope (all flaps and angles, both sections; SLURM)
     sections: [naca4406, plate-t3]
     re: envelope
