@@ -92,9 +92,9 @@ def test_summary_answers_hover_stability_model_and_flights_first(run):
     summary = text.split("## Summary", 1)[1].split("\n## ", 1)[0]
     assert "| **Fidelity** | quick: coarse meshes and few points; it proves the chain works" in summary
     assert "| **Vehicle** | samarai: Samarai-class monocopter" in summary and "27.0 g" in summary
-    assert "| **Hover trim** | 488.6 RPM, feather +3.65 deg, coning +1.04 deg" in summary
-    assert "88 % of its limit; shaft power 0.89 W" in summary
-    assert "| **Stability** | stable: least-damped mode is the precession (-0.239/s, decays e-fold in 4.18 s) |" in summary
+    assert "| **Hover trim** | 466.3 RPM, feather +4.22 deg, coning +1.16 deg" in summary
+    assert "85 % of its limit; shaft power 0.78 W" in summary
+    assert "| **Stability** | stable: least-damped mode is the precession (-0.0408/s, decays e-fold in 24.5 s) |" in summary
     # rms over the two periodic states only: Fz sqrt((0.05^2 + 0.55^2)/2) = 39 %
     assert "lift Fz 39 % (poor), in-plane force Fx 5 % (good), torque Mz 5 % (good)" in summary
     assert "2 of 3 states periodic; their window-to-window drift is at most 1 % of the force" in summary
@@ -106,7 +106,7 @@ def test_summary_answers_hover_stability_model_and_flights_first(run):
 def test_details_are_tables_with_units_not_key_dumps(run):
     tmp, out = run
     text = out.read_text()
-    assert "| precession | -0.2392 +48.7848i | 2.383 | 0.100 | 4.18 |" in text
+    assert "| precession | -0.0408 +46.1533i | 2.674 | 0.015 | 24.5 |" in text
     assert "| blade elements, uniform momentum inflow (flown) | lift Fz | 39 % | 55 % | 2 | poor |" in text
     assert "| rpm | lift ~ RPM^n, n over 200-1000 RPM | cfd | 2.010 |" in text
     assert "| 1500 | unconverged | 0.27 | - | 0 | +300 % |" in text     # u CFD unknown: "-"

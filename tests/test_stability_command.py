@@ -19,26 +19,27 @@ def _stability_json(capsys, *args):
 
 
 def test_shipped_samarai_is_stable_with_a_slow_precession_least_damped(capsys, tmp_path):
-    """docs/dynamics.md: the shipped design trims at 488.6 RPM, feather +3.65 deg, propeller at
-    88 % of its limit, and its least stable eigenvalue is -0.243/s at 48.8 rad/s body-frame (the
-    Jacobian's inflow solved to 1e-13 m/s; at the former 1e-8 m/s the solver's noise gave -0.259), the
-    spin axis' precession (with the spin at Omega - 48.8 = 2.4 rad/s)."""
+    """docs/design.md: on the level-2 section table the shipped design trims at 466.3 RPM, feather
+    +4.22 deg, propeller at 85 % of its limit, and its least stable eigenvalue is -0.041/s at
+    46.15 rad/s body-frame (the Jacobian's inflow solved to 1e-13 m/s), the spin axis' precession
+    (with the spin at Omega - 46.15 = 2.67 rad/s): stable by a small margin."""
     plot = tmp_path / "modes.png"
     rc, out = _stability_json(capsys, "--vehicle", "samarai", "--plot", str(plot))
     assert rc == 0 and out["hovers"]
     s = out["summary"]
-    assert s["rpm"] == pytest.approx(488.6, abs=0.5)
-    assert s["feather_deg"] == pytest.approx(3.65, abs=0.05)
-    assert 1 - s["motor_margin"] == pytest.approx(0.88, abs=0.01)
+    assert s["rpm"] == pytest.approx(466.3, abs=0.5)
+    assert s["feather_deg"] == pytest.approx(4.22, abs=0.05)
+    assert 1 - s["motor_margin"] == pytest.approx(0.85, abs=0.01)
     # shaft power k_Q w^3 at the trimmed propeller speed
     assert s["shaft_power_W"] == pytest.approx(6.0e-12 * s["prop_speed_rad_s"] ** 3, rel=1e-9)
     assert s["stable"] is True
     top = out["modes"][0]
     assert top["kind"] == "precession"
-    assert top["growth_1_s"] == pytest.approx(-0.243, abs=0.005)
-    assert top["eigenvalue"]["im"] == pytest.approx(48.8, abs=0.1)
-    assert top["precession_rad_s"] == pytest.approx(out["trim"]["rate_rad_s"] - 48.78, abs=0.05)
-    assert top["time_constant_s"] == pytest.approx(1 / 0.243, rel=0.02)
+    assert top["growth_1_s"] == pytest.approx(-0.041, abs=0.005)
+    assert top["eigenvalue"]["im"] == pytest.approx(46.15, abs=0.1)
+    assert top["precession_rad_s"] == pytest.approx(out["trim"]["rate_rad_s"] - 46.15, abs=0.05)
+    assert top["time_constant_s"] == pytest.approx(1 / -top["growth_1_s"], rel=1e-9)
+    assert 20 < top["time_constant_s"] < 30
     assert "stable: least-damped mode is the precession" in out["verdict"]
     kinds = {m["kind"] for m in out["modes"]}
     assert "nutation" in kinds                      # the body's wobble, seen far from the spin rate
@@ -48,7 +49,8 @@ def test_shipped_samarai_is_stable_with_a_slow_precession_least_damped(capsys, t
 
 def test_previous_design_on_the_bubble_plateau_is_unstable(capsys, tmp_path):
     """docs/dynamics.md: the previous samarai (10 g wing at 6.8 deg incidence, ballast 1 cm under
-    the disc) trims at 840 RPM and its precession grows at +0.95/s."""
+    the disc) trims at 761.6 RPM on the level-2 section table and its precession grows at +1.14/s
+    (840 RPM and +0.95/s on the level-0 table)."""
     d = yaml.safe_load(resolve_vehicle("samarai").read_text())
     d["wing"]["mass"] = 0.010
     d["wing"]["stations"]["twist_deg"] = [6.8] * 4
@@ -57,17 +59,17 @@ def test_previous_design_on_the_bubble_plateau_is_unstable(capsys, tmp_path):
     f.write_text(yaml.safe_dump(d))
     rc, out = _stability_json(capsys, "--vehicle", str(f))
     assert rc == 0 and out["summary"]["stable"] is False
-    assert out["summary"]["rpm"] == pytest.approx(840, abs=3)
+    assert out["summary"]["rpm"] == pytest.approx(761.6, abs=3)
     top = out["modes"][0]
-    assert top["kind"] == "precession" and top["growth_1_s"] == pytest.approx(0.95, abs=0.03)
-    assert out["verdict"].startswith("UNSTABLE: least-damped mode is the precession (+0.9")
+    assert top["kind"] == "precession" and top["growth_1_s"] == pytest.approx(1.14, abs=0.03)
+    assert out["verdict"].startswith("UNSTABLE: least-damped mode is the precession (+1.1")
 
 
 def test_text_output_names_every_mode(capsys):
     assert main(["stability"]) == 0
     text = capsys.readouterr().out
-    assert "verdict   stable: least-damped mode is the precession (-0.239/s, decays e-fold in 4.18 s)" in text
-    assert "precesses with the spin at 2.38 rad/s" in text
+    assert "verdict   stable: least-damped mode is the precession (-0.0408/s, decays e-fold in 24.5 s)" in text
+    assert "precesses with the spin at 2.67 rad/s" in text
     assert "nutation" in text and "heave" in text
 
 
@@ -98,8 +100,9 @@ def test_torque_free_nutation_is_named_and_neutral():
 
 
 def test_samarai_v0_precesses_with_the_spin(capsys, tmp_path):
-    """docs/dynamics.md: samarai-v0 on the CFD table has a growing precession (+1.62/s, inertial
-    frequency |Im| - Omega = -1.1 rad/s: the spin axis precesses in the direction of the spin).
+    """docs/dynamics.md: samarai-v0 on the CFD table has a growing precession (+1.51/s on the level-2
+    section table, +1.62/s on level 0; inertial frequency |Im| - Omega = -0.66 rad/s: the spin axis
+    precesses in the direction of the spin).
     The sense comes from the eigenvector here, not from the sign of |Im| - Omega."""
     from monocopter.flight.reference_vehicle import reference_vehicle_dict
     f = tmp_path / "v0.yaml"
@@ -107,7 +110,7 @@ def test_samarai_v0_precesses_with_the_spin(capsys, tmp_path):
     rc, out = _stability_json(capsys, "--vehicle", str(f))
     top = out["modes"][0]
     assert rc == 0 and top["kind"] == "precession"
-    assert top["growth_1_s"] == pytest.approx(1.62, abs=0.02)
+    assert top["growth_1_s"] == pytest.approx(1.51, abs=0.02)
     assert top["precession_rad_s"] == pytest.approx(out["trim"]["rate_rad_s"] - top["eigenvalue"]["im"], abs=1e-9)
-    assert 0.9 < top["precession_rad_s"] < 1.3
+    assert 0.5 < top["precession_rad_s"] < 0.8
     assert "precesses with the spin" in top["words"]

@@ -9,12 +9,14 @@
 #   seed's 300-700 RPM band) the chord Reynolds number at 75 % span is
 #   30,000-50,000 (seed Sec. I).  At 75 % span (y = 0.18 m in the reference
 #   frame, about 0.126 m from the spin axis through the CM) the chord is
-#   0.0675 m: Re = Omega r c / nu = 30,300 at the trim's 489 RPM, 32,800 at
-#   530 RPM (tests/test_vehicle.py checks it at hover_rpm_guess).
+#   0.0675 m: Re = Omega r c / nu = 29,700 at the trim's 466 RPM (uncalibrated),
+#   30,300 at 489 RPM (tests/test_vehicle.py checks it at hover_rpm_guess).
 # - Section: a thin cambered NACA 4406 - thin, cambered sections work best at
 #   Re ~ 4e4 (Mueller & DeLaurier, Annu. Rev. Fluid Mech. 2003).  Flights use
-#   the shipped CFD table tables/naca4406.json (2-D laminar OpenFOAM, Re 40,000);
-#   every design number below was set on that table, not on the analytic model.
+#   the shipped CFD table tables/naca4406.json (2-D laminar OpenFOAM, mesh level
+#   2, Re 12,000-53,000, flaps -30..+30 deg; docs/cfd2d.md).  The design below
+#   was set on the earlier table (level 0, Re 40,000 only) and re-checked on
+#   this one; the figures are this table's.
 # - Masses: total 27 g, the order of a Samarai-class micro-UAV: a balsa or foam
 #   wing of ~ 0.35 kg/m^2 (6 g), a LiPo battery and avionics disc (14 g), a 5 g
 #   coreless motor with a 3 cm propeller at the tip, a 2 g keel ballast.
@@ -22,25 +24,27 @@
 #   wing is pitched 15 deg against the disc, keel and propeller) and the keel
 #   were set together with the linearised hover (flight/stability.py;
 #   docs/dynamics.md "Hover stability").  What decides the stability is where
-#   the outer sections work on the table's lift curve: between 2 and 5 deg the
-#   CFD lift curve has a laminar-separation-bubble plateau (cl 0.42-0.53, lift
-#   slope 2/rad, a third of that near 0 deg), and a design working there (the
-#   previous 10 g / 6.8 deg one: 840 RPM, outer sections at 2.3-3.4 deg) has
-#   a growing precession (+0.95/s).
-#   This design trims with the outer sections at 7-9 deg, on the steep branch
-#   above the bubble (cl 0.8-1.16, below the table's 1.38 peak at 14 deg), and
-#   every mode is damped (least stable -0.27/s).  The hover feather is set by
-#   the inertia (eq. 16 below) far more than by the incidence: more incidence
-#   mostly lowers the feather by the same amount.
+#   the outer sections work on the table's lift curve.  On the level-0 table
+#   the lift curve had a laminar-separation-bubble plateau between 2 and 5 deg
+#   (cl 0.42-0.53), and a design working there (the previous 10 g / 6.8 deg
+#   one: 840 RPM, outer sections at 2.3-3.4 deg) had a growing precession
+#   (+0.95/s).  This design trims with the outer five of 16 elements at
+#   10.9-12.9 deg, on the steep branch above the bubble (cl up to 1.52, the
+#   tip element lower), and every mode is damped, narrowly: least stable
+#   -0.04/s uncalibrated (it was -0.24/s on the level-0 table).  The hover
+#   feather is set by the inertia (eq. 16 below) far more than by the
+#   incidence: more incidence mostly lowers the feather by the same amount.
 # - Keel: the 2 g ballast hangs 6 cm below the wing plane (a carbon rod under
 #   the disc), which puts the CM 5.5 mm below the wing and raises the hover
 #   feather (its I_xz, 3 mm ahead of the CM).  It is the main stabiliser: with
-#   the ballast 1 cm under the disc no wing mass (6-18 g) or incidence (6.8-15
-#   deg) tried is stable on the table (+0.10 to +1.4/s).  The window is narrow
-#   (6 g, 15 deg): the keel at 5 cm (+0.64/s) or the ballast 2 mm further aft
-#   (+0.09/s) leaves the outer sections nearer the plateau; 1.5 mm further
-#   forward is more stable (-0.44/s) but the feather estimate reaches 6.2 deg,
-#   the rate falls to 478 RPM (Re 29,600) and the motor runs at 93 %.
+#   the ballast 1 cm under the disc the hover grows at +1.74/s (on the level-0
+#   table no wing mass of 6-18 g or incidence of 6.8-15 deg tried was stable
+#   there: +0.10 to +1.4/s).  The window is narrow (6 g, 15 deg): the keel at
+#   5 cm (+1.13/s) or the ballast 2 mm further aft (+0.35/s) is unstable; 1.5 mm
+#   further forward is more stable (-0.27/s) but the feather reaches 6.3 deg,
+#   the rate falls to 448 RPM (Re 27,200) and the motor runs at 90 %.
+#   (Uncalibrated trims, `monocopter trim --no-calibration`; the calibrated
+#   model, which flies by default, is in docs/dynamics.md.)
 # - Disc tilted 30 deg relative to the reference x axis, as on the seed's vehicle
 #   (Sec. II.A).  The disc sits on the far side of the spin axis, where the
 #   rotation moves it trailing edge first; tilt_deg = -30 (leading edge down
@@ -51,12 +55,12 @@
 #   propeller (UIUC propeller database class, Brandt & Selig 2011):
 #   k_T = C_T rho D^4 / (4 pi^2), k_Q = C_P rho D^5 / (8 pi^3).  Its spinning
 #   parts (a 0.1 g propeller, m r^2 / 3, plus the motor's rotor) are 1e-8 kg m^2.
-#   In hover it runs at 50,500 RPM (5290 rad/s, 88 % of max_speed): the CFD
-#   table's drag at the working angles (cd 0.07-0.12, L/D about 10) leaves the
-#   motor little margin, and that, not the stability, bounds the design.
+#   In hover (uncalibrated) it runs at 48,500 RPM (5075 rad/s, 85 % of
+#   max_speed): the section drag leaves the motor little margin, and that,
+#   with the stability, bounds the design.
 # - The inertia-only feather estimate (seed eq. 16) is +4.3 deg, near the
 #   seed's magnitude (its sign convention is opposite to ours: docs/frames.md);
-#   the trimmed feather is +3.7 deg.
+#   the trimmed feather is +4.2 deg (uncalibrated).
 name: samarai
 description: Samarai-class monocopter, 24 cm wing, NACA 4406 at 15 deg incidence, 30 deg disc tilt, keel ballast, tip propeller
 hover_rpm_guess: 489
