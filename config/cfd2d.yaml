@@ -61,9 +61,10 @@ fidelity:
                                 # vehicle's flap limits at that Re and the envelope's outer Re at flap 0
                                 # at the working angles; 29 cases at the measured 430-460 CPU s per case.
                                 # The rest of the envelope is the paper level's.
-    # (next: 3, 5, 7 deg, where at Re 25,000 the bubble reattaches, cl 0.58 -> 0.84 from 4 to 6 deg
-    # and cd 0.044 -> 0.069 -> 0.062 at 8, which 2-deg steps leave to the spline: held-out cd
-    # 20-35 % off; 3 cases, about 20 min on 2 cores)
+    # (3, 5, 7 deg would resolve the bubble's reattachment at Re 25,000, cl 0.58 -> 0.84 from 4 to
+    # 6 deg and cd 0.044 -> 0.069 -> 0.062 at 8, which 2-deg steps leave to the spline: held-out
+    # cd 20-35 % off. But the 29 cases measured 487 CPU s each, 1.96 h on 2 cores: 3 more would
+    # pass 2 h, so they belong to the paper level, or in place of outer-Re cases)
     alphas_deg: [0, 4, 8, 12, 16, 20, -4, -8, 2, 6, 10, 14, 18, -2, -6]
     extra:
       - {re: [25000], flaps_deg: [-30, 30], alphas_deg: [0, 4, 8, -4]}
