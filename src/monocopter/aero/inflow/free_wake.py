@@ -115,7 +115,8 @@ class FreeWakeInflow:
         w, vb, G, err, lagged, shedding = solve_bound_step(
             np.ascontiguousarray(w0_b, dtype=float), c.geom, c.bank, self.lift_index, float(flap), float(c.nu),
             np.ascontiguousarray(gamma_prev, dtype=float), float(self.settings.min_speed_fraction), self.A,
-            self.A_mat, self.A_ll, 1e-8, 15)
+            self.A_mat, self.A_ll, 1e-8, 60)   # at most 60 Newton steps: on a table with several Re
+        # (linear in ln Re between nodes, a kink at each) 15 stopped some tip elements 4 % short
         self.bound_residual, self.lagged, self.shedding = float(err), lagged, shedding
         return w, vb, G
 
