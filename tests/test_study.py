@@ -40,16 +40,17 @@ def test_apply_setting_sets_one_entry_or_a_whole_list_and_names_bad_paths():
 
 
 def test_ballast_sweep_crosses_the_stability_boundary(tmp_path, capsys):
-    """docs/dynamics.md: with the keel ballast 1.5, 3 (shipped) and 5 mm ahead of the CM the least
-    stable eigenvalue is -0.44, -0.24 and +0.09/s; the boundary lies between 3 and 5 mm.  Run on
-    two worker processes: the shipped row equals the command on the shipped file."""
+    """docs/design.md: with the keel ballast 1.5, 3 (shipped) and 5 mm ahead of the CM the least
+    stable eigenvalue is -0.27, -0.041 and +0.35/s on the level-2 section table (-0.44, -0.24,
+    +0.09 on level 0); the boundary lies between 3 and 5 mm (3.21).  Run on two worker
+    processes: the shipped row equals the command on the shipped file."""
     out = tmp_path / "study"
     rc = main(["study", "--vehicle", "samarai", "--set", "point_masses[0].position[0]=0.0015,0.003,0.005",
                "--out", str(out), "--jobs", "2", "--json"])
     assert rc == 0
     doc = json.loads(capsys.readouterr().out)
     growth = [r["max_growth_1_s"] for r in doc["rows"]]
-    assert growth == pytest.approx([-0.44, -0.243, 0.09], abs=0.02)   # the shipped design's -0.243: stability.JACOBIAN_INFLOW_TOL
+    assert growth == pytest.approx([-0.270, -0.041, 0.350], abs=0.02)   # stability.JACOBIAN_INFLOW_TOL
     assert [r["stable"] for r in doc["rows"]] == [True, True, False]
     saved = json.loads((out / "study.json").read_text())
     (cross,) = saved["stability_crossings"]["point_masses[0].position[0]"]
@@ -65,10 +66,11 @@ def test_ballast_sweep_crosses_the_stability_boundary(tmp_path, capsys):
 
 
 def test_variants_that_cannot_hover_are_rows(tmp_path):
-    """The keel 7 cm down (2 g) leaves no trim on the CFD table; the row says so, its neighbours
+    """The keel 8 cm down (2 g) leaves no trim on the CFD table (on the level-2 section table 7 cm
+    still trims, with the motor at its limit: docs/design.md); the row says so, its neighbours
     are analysed; and the flat-wing (no propeller) cannot hover at any wing mass."""
     d = yaml.safe_load(resolve_vehicle("samarai").read_text())
-    rows = run_study(d, [parse_setting("point_masses[0].position[2]=-0.06,-0.07")], "samarai.yaml", jobs=1)
+    rows = run_study(d, [parse_setting("point_masses[0].position[2]=-0.06,-0.08")], "samarai.yaml", jobs=1)
     assert [r["hovers"] for r in rows] == [True, False]
     assert "no hover trim" in rows[1]["reason"] and rows[1]["verdict"].startswith("samarai cannot hover")
     assert rows[1]["rpm"] != rows[1]["rpm"]                      # NaN, not a made-up number
