@@ -147,12 +147,12 @@ def test_gust_translates_in_y_sinks_and_curves_left(gust_default):
     assert np.abs(h["r"] - h["r"][0]).max() < 0.15 * h["r"][0]
 
 
-def test_gust_rights_itself_and_settles(gust_default):
+def test_gust_rights_itself_and_settles(gust_default, default_vehicle):
     """Seed Figs. 11-12 on the shipped vehicle: after the 10 deg tilt (no control, constant
-    propeller speed) the tilt and the horizontal speed decay and the altitude settles (the
-    precession mode's eigenvalue is -0.27/s, docs/dynamics.md "Hover stability"): observed
-    2 s tilt envelope 4.0 deg at 4 s to 0.2 deg at 16 s, speed 0.38 -> 0.02 m/s, spin rate
-    within -0.5/+1.4 %."""
+    propeller speed) the tilt and the horizontal speed decay and the altitude settles.  The tilt
+    decays at the rate of the linearised hover's least stable mode, the precession (docs/design.md:
+    -0.041/s on the level-2 section table, uncalibrated): observed 2 s tilt envelope 5.45 deg at
+    4-6 s to 3.64 deg at 14-16 s (-0.040/s), speed 0.35 -> 0.24 m/s, spin rate within 1 %."""
     h = gust_default
     t = h["t"]
     speed = np.hypot(h["vx"], h["vy"])
@@ -161,7 +161,13 @@ def test_gust_rights_itself_and_settles(gust_default):
     speed_env = [speed[w].max() for w in windows]
     assert np.all(np.diff(tilt_env) < 0) and np.all(np.diff(speed_env) < 0)   # steadily righting
     late = windows[-1]
-    assert tilt_env[-1] < 3.0 and speed_env[-1] < 0.3
+    # the free flight's decay is the linear mode's: fit ln(envelope) against time
+    from monocopter.flight.stability import hover_modes
+    v, aero, tr = default_vehicle
+    centres = np.arange(4.0, GUST_DEFAULT_DURATION - 1.99, 2.0) + 1.0
+    rate = np.polyfit(centres, np.log(tilt_env), 1)[0]
+    assert rate < 0 and rate == pytest.approx(hover_modes(v, aero, tr).max_growth_rate, rel=0.25)
+    assert speed_env[-1] < 0.75 * speed_env[0]
     assert abs(h["vz"][late].mean()) < 0.05                                     # altitude settles
     assert np.abs(h["r"] - h["r"][0]).max() < 0.05 * h["r"][0]                  # no spin collapse
     # it curves left, as on samarai-v0: the horizontal velocity turns counter-clockwise
@@ -317,7 +323,9 @@ def test_cyclic_returns_to_hover_after_release(default_vehicle):
     t = h["t"]
     speed = np.hypot(h["vx"], h["vy"])
     heading, i0, i1 = _heading_deg(h, 5.0, sc.control["release_s"])
-    assert np.hypot(h["x"][i1] - h["x"][i0], h["y"][i1] - h["y"][i0]) > 1.0     # the cyclic moves it
+    # the cyclic moves it: 0.98 m from 5 s to the release on the level-2 section table (over 1 m on
+    # level 0); without it the hover drifts by millimetres
+    assert np.hypot(h["x"][i1] - h["x"][i0], h["y"][i1] - h["y"][i0]) > 0.8
     engaged = (t > 2.0) & (t < sc.control["release_s"])
     assert abs(h["vz"][engaged].mean()) < 0.05                                  # the collective holds altitude
     windows = [(t > a) & (t <= a + 2.0) for a in np.arange(sc.control["release_s"] + 2.0, duration - 1.99, 2.0)]
