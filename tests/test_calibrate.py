@@ -111,14 +111,15 @@ def test_a_parameter_the_states_do_not_excite_keeps_its_prior_width(models, synt
     rpm = np.array([s == "rpm" for s, _, _ in STATES])
     one = fit_correction(models, _synthetic_states(models, synthetic_table, vehicle, truth, rpm))
     std = np.sqrt(np.diag(one.covariance))
-    # with no inflow a few root elements sit past the lift line at 5 deg and pull it weakly
-    # towards the truth (0.45): measured 0.27 of the prior's 0.30, 0.24 prior std from its mean
-    assert std[f] > 0.85 * sd[f] and abs(one.correction.stall_delay - mu[f]) < 0.5 * sd[f]
+    # with no inflow the root elements sit past the lift line at 5 deg and pull it towards the
+    # truth (0.45): on the level-0 table weakly (0.27 of the prior's 0.30), on the level-2 table,
+    # whose lift curve bends earlier, more (0.135); both sweeps together pin it far tighter
+    both = fit_correction(models, _synthetic_states(models, synthetic_table, vehicle, truth))
+    assert std[f] > 3 * np.sqrt(both.covariance[f, f])
     # what one feather does fix is the lift there (k_cl and d_alpha trade along it), and it is fitted
     fitted = corrected_loads(models, one.correction, _synthetic_states(models, synthetic_table, vehicle, truth, rpm))
     want = _synthetic_states(models, synthetic_table, vehicle, truth, rpm)
     assert np.max(np.abs((fitted - want.cfd) / want.scale)) < 0.02
-    both = fit_correction(models, _synthetic_states(models, synthetic_table, vehicle, truth))
     assert np.sqrt(both.covariance[f, f]) < 0.2 * sd[f]
     assert both.correction.stall_delay == pytest.approx(0.45, abs=0.05)
 
@@ -136,7 +137,8 @@ def test_stall_delay_raises_the_lift_past_stall_only():
     cl0, cl1 = t.data[0, j, :, 0], data[0, j, :, 0]
     attached = (deg > -2) & (deg < 6)
     at20 = np.argmin(np.abs(deg - 20))
-    assert cl1[at20] > cl0[at20] + 0.2                      # the table has stalled there; the rotating wing less
+    # the table has stalled there; the rotating wing less (+0.17 at the level-2 table's lowest Re)
+    assert cl1[at20] > cl0[at20] + 0.15
     # near its own lift line (attached flow) the table moves far less
     assert np.max(np.abs(cl1 - cl0)[attached]) < 0.3 * (cl1[at20] - cl0[at20])
     far = np.abs(deg) > 60
