@@ -222,17 +222,38 @@ def test_the_band_widens_off_the_calibrated_states_and_with_an_unconstrained_par
 
 
 def test_a_re_trim_that_fails_is_reported_with_its_reason(record, vehicle):
-    """A GP std of the order of the weight: the +-1 std re-trims find no hover; the band is NaN
+    """A GP std of five weights: no hover at -1 std nor at -1/8 std; the band is NaN
     and the source says why, instead of a number or a crash."""
     from monocopter.flight.trim import trim_hover
     from monocopter.flight.trim_uncertainty import trim_band
     nominal = trim_hover(vehicle, make_aero(vehicle, INFLOW, calibration=record))
     band = trim_band(vehicle, INFLOW, record, nominal=nominal, scale=1e4, tables=False, parameters=False)
     fz = [s for s in band.sources if s.name == "calibration GP Fz"][0]
-    assert np.all(np.isnan(fz.effect)) and "% of the weight; no trim at 10000 std: no hover trim found" in fz.note
+    assert np.all(np.isnan(fz.effect)) and "% of the weight; no trim at -1 std nor within 1/8 std: no hover trim found" in fz.note
     assert np.all(np.isnan(band.half_width))
     d = band.to_dict()
     assert any(f.startswith("calibration GP Fz: ") and "no hover trim found" in f for f in d["failed"])
+
+
+def test_a_source_past_the_trim_envelope_keeps_its_slope_and_is_flagged(record, vehicle):
+    """A GP Fz std of 41 % of the weight: at -1 std the wing must lift 1.4 weights and the motor
+    cannot hold that rate.  The source keeps its slope, taken over +-1/2 std (the same two
+    re-trims as the whole step of a source half as wide), and the band says that it passes the
+    trim envelope, instead of turning the whole band into NaN."""
+    from monocopter.flight.trim import trim_hover
+    from monocopter.flight.trim_uncertainty import trim_band
+    nominal = trim_hover(vehicle, make_aero(vehicle, INFLOW, calibration=record))
+    wide = trim_band(vehicle, INFLOW, record, nominal=nominal, scale=800, tables=False, parameters=False)
+    half = trim_band(vehicle, INFLOW, record, nominal=nominal, scale=400, tables=False, parameters=False)
+    fz = [s for s in wide.sources if s.name == "calibration GP Fz"][0]
+    fz_half = [s for s in half.sources if s.name == "calibration GP Fz"][0]
+    assert np.all(np.isfinite(fz.effect)) and "no trim at -1 std of 800 x this source" in fz.note
+    assert "slope over +-0.5 std" in fz.note and "no trim" not in fz_half.note
+    np.testing.assert_allclose(fz.effect, 2 * fz_half.effect, rtol=1e-9)
+    assert np.all(np.isfinite(wide.half_width))
+    d = wide.to_dict()
+    assert "calibration GP Fz: no trim at -1 std of 800 x this source" in d["beyond_envelope"] and not d["failed"]
+    assert not half.to_dict()["beyond_envelope"]
 
 
 def test_a_zero_sample_flies_the_nominal_flight_and_the_spread_grows(record, vehicle):
@@ -306,7 +327,13 @@ def test_report_shows_the_trim_band_and_the_ensemble(tmp_path):
     assert "| **Hover trim, flown model (95 % band)** | 574.4 +- 38.0 RPM, feather +6.11 +- 0.45 deg" in text
     assert "sha256 abababababab" in text
     assert "4 of 4 sampled flights ok; at the end tilt 0.5..1.5 deg (nominal 1.0)" in text
-    assert "| section tables cl | 0.11 1 | -19.10 |" in text
+    assert "| section tables cl | 0.11 1 | -19.10 |" in text and "trim envelope" not in text
+    # a source whose band edge has no trim is named in the summary
+    band["uncertainty"]["beyond_envelope"] = ["correction parameters, direction 3: no trim at -1 std of 1 x this source"]
+    (tmp_path / "band.json").write_text(json.dumps(band))
+    text = to_markdown(build_report("default", trim_band=tmp_path / "band.json", ensembles=[gust]), tmp_path)
+    assert ("; the band passes the trim envelope (correction parameters, direction 3: no trim at -1 std of 1 x "
+            "this source)") in text
 
 
 def test_report_tabulates_the_calibration_per_state(record, tmp_path):

@@ -439,8 +439,11 @@ def trim_band_summary_rows(trim: dict) -> list:
            f"coning {n['coning_deg']:+.2f} +- {b['coning_deg']:.2f} deg; {_calibration_words(trim.get('calibration'))}"
            + ("" if known else "; a re-trim of the band failed, so the band is unknown ("
               + "; ".join(u.get("failed") or ["the trim file does not say which"]) + ")")
-           + (f"; not in the band (no stated uncertainty): {', '.join(u['unstated'])}" if u.get("unstated") else ""))
-    return [("Hover trim, flown model (95 % band)", txt, "" if known and not u.get("unstated") else "warn")]
+           + (f"; not in the band (no stated uncertainty): {', '.join(u['unstated'])}" if u.get("unstated") else "")
+           + ("; the band passes the trim envelope (" + "; ".join(u["beyond_envelope"]) + ")"
+              if u.get("beyond_envelope") else ""))
+    flag = known and not u.get("unstated") and not u.get("beyond_envelope")
+    return [("Hover trim, flown model (95 % band)", txt, "" if flag else "warn")]
 
 
 def trim_band_section(trim: dict) -> list:

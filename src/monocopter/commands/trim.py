@@ -110,6 +110,8 @@ def print_band(u: dict) -> None:
         print(f"  1 std of {s['name']:<24} ({s['std']:.3g} {s['unit']}): rpm {e['rpm']:+.2f}, "
               f"feather {e['feather_deg']:+.3f} deg, coning {e['coning_deg']:+.3f} deg"
               + (f"  [{s['note']}]" if s["note"] else ""))
+    for line in u.get("beyond_envelope", []):
+        print(f"  WARNING: the band passes the trim envelope: {line}")
 
 
 def aero_thrust(v, tr) -> float:

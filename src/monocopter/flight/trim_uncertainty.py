@@ -16,7 +16,10 @@ Three sources, taken as independent:
 
 Linearised propagation: each source is moved by -1 and +1 std, the vehicle re-trimmed
 (starting from the nominal trim) and the half-difference of the trims is that source's 1-std
-effect; the variances add, and the band is +-1.96 std.  A source with zero std costs nothing
+effect; the variances add, and the band is +-1.96 std.  Where a source at -1 or +1 std leaves no
+trim (the drag factor's +1 std asks more power than the motor has), the slope is taken over a
+smaller step and the band lists the source under `beyond_envelope`: the band is then the
+linearised spread, and its edge on that side is a state the vehicle cannot hold.  A source with zero std costs nothing
 and adds nothing, so the band is exactly zero without uncertainty and grows linearly with it
 (`scale`).  Fy and My have no GP (they are not fitted) and no band from it.
 """
@@ -36,6 +39,7 @@ Z95 = 1.959963984540054            # two-sided 95 % of a normal distribution
 OUTPUTS = ("rpm", "feather_deg", "coning_deg", "prop_rpm")
 GP_LOADS = ("Fz", "Fx", "Mz", "Mx")
 GP_INDEX = (2, 0, 5, 3)            # their places in the 6 wind-frame components
+BEYOND = "no trim"                 # a note's opening: this source's band passes the trim envelope
 UNSTATED = "the tables state no uncertainty (no accuracy block, or analytic sections): not in the band"
 
 
@@ -113,6 +117,9 @@ class TrimBand:
                 "band95": dict(zip(OUTPUTS, self.half_width.tolist())),
                 "std": dict(zip(OUTPUTS, self.std.tolist())),
                 "failed": [f"{s.name}: {s.note}" for s in self.sources if not np.all(np.isfinite(s.effect))],
+                "beyond_envelope": [f"{s.name}: " + s.note[s.note.index(BEYOND):].split(" (")[0]
+                                    for s in self.sources
+                                    if np.all(np.isfinite(s.effect)) and BEYOND in s.note],
                 "unstated": [s.name for s in self.sources if s.note == UNSTATED],
                 "sources": [{"name": s.name, "std": s.std, "unit": s.unit,
                              "effect_1std": dict(zip(OUTPUTS, s.effect.tolist())), "note": s.note}
@@ -133,11 +140,33 @@ def trim_band(vehicle, inflow: str, record: dict | None, nominal=None, scale: fl
     sources = []
 
     def effect(make_model) -> tuple[np.ndarray, str]:
-        try:
-            lo, hi = (trim_outputs(trim_hover(vehicle, make_model(sign), guess=guess)) for sign in (-1.0, 1.0))
-        except SimulationError as exc:
-            return np.full(len(OUTPUTS), np.nan), f"no trim at {scale:g} std: {exc}"
-        return (hi - lo) / 2, ""
+        """1-std effect by central differences.  Where -1 or +1 std has no trim (the motor cannot
+        hold the rate), the step halves down to 1/8 std for the derivative, and the note says
+        that the band reaches past the vehicle's trim envelope."""
+        def trimmed(sign):
+            return trim_outputs(trim_hover(vehicle, make_model(sign), guess=guess))
+        fails = []
+        for sign in (-1.0, 1.0):
+            try:
+                out = trimmed(sign)
+            except SimulationError as exc:
+                fails.append((sign, exc))
+                continue
+            if sign < 0:
+                lo = out
+            else:
+                hi = out
+        if not fails:
+            return (hi - lo) / 2, ""
+        where = " and ".join(f"{s:+g} std" for s, _ in fails)
+        for h in (0.5, 0.25, 0.125):
+            try:
+                lo, hi = trimmed(-h), trimmed(h)
+            except SimulationError:
+                continue
+            return (hi - lo) / (2 * h), (f"{BEYOND} at {where} of {scale:g} x this source "
+                                         f"({fails[0][1]}); its 1-std effect is the slope over +-{h:g} std")
+        return np.full(len(OUTPUTS), np.nan), f"no trim at {where} nor within 1/8 std: {fails[0][1]}"
 
     if parameters and record is not None:
         from ..calibrate.apply import with_correction
