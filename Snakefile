@@ -3,6 +3,7 @@
 #   snakemake -c2 --config fidelity=quick          # whole DAG in minutes (the README's main job)
 #   snakemake -c2 --config fidelity=default        # what produced the shipped tables (hours)
 #   snakemake --profile workflow/profiles/slurm --config fidelity=paper   # on a cluster
+#   snakemake -c2 ship_tables --config fidelity=samara   # a 2-D-only level: the maple seed's section table
 #
 # Every rule calls a small command of the package (python -m monocopter....) or an
 # OpenFOAM utility, so each stage also runs by hand; the package never imports the
@@ -31,5 +32,5 @@ include: "workflow/rules/report.smk"
 
 rule all:
     input:
-        REPORT,
+        REPORT if HAS3D else expand(f"{TABLES}/{{section}}.json", section=SECTIONS),
     default_target: True

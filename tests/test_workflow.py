@@ -52,7 +52,21 @@ def test_every_fidelity_level_builds_a_dag():
 def test_bad_fidelity_is_rejected_by_the_schema():
     res = snakemake("-n", "--config", "fidelity=extreme")
     assert res.returncode != 0
-    assert "fidelity" in res.stdout + res.stderr
+    assert "fidelity" in res.stdout + res.stderr and "extreme" in res.stdout + res.stderr
+    res = snakemake("-n", "--config", "fidelity=bad;name")
+    assert res.returncode != 0 and "fidelity" in res.stdout + res.stderr
+
+
+def test_a_2d_only_level_builds_and_ships_its_section_tables_only():
+    """The maple seed's `samara` level is in config/cfd2d.yaml only: its DAG is its 2-D cases,
+    the polar, the table and ship_tables, with no 3-D case, calibration, flight or report."""
+    for target in ([], ["ship_tables"]):
+        res = snakemake("-n", *target, "--config", "fidelity=samara", "results=results-dag-check")
+        assert res.returncode == 0, res.stderr[-2000:]
+        jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", res.stdout, re.M))
+        assert jobs["cfd2d_case"] == "33" and jobs["section_table"] == "1", jobs
+        assert not {"cfd3d_case", "calibrate", "flight", "hover", "validate_model", "report"} & set(jobs), jobs
+        assert ("ship_tables" in jobs) == bool(target)
 
 
 # ------------------------------------------------------------------ resume after a kill

@@ -44,13 +44,20 @@ SECTIONS = sorted({c["section"] for c in CASES2D.values()})
 LEVEL2D = int(CFG2D["fidelity"][FID]["mesh_level"])
 
 CFG3D = _checked(_sweep3d.load_config, config["cfd3d_settings"])
-CASES3D = _checked(_sweep3d.expand_cases, CFG3D, FID)
+# A level of cfd2d_settings alone (the maple seed's `samara`) is a 2-D-only level: it builds
+# and ships section tables (its default target: the tables; ship_tables), and has no 3-D
+# cases, calibration, flights or report, whose rules need the level in cfd3d_settings.
+HAS3D = FID in CFG3D.get("fidelities", {})
+CASES3D = _checked(_sweep3d.expand_cases, CFG3D, FID) if HAS3D else {}
 # 3-D cases wait for the project's solver build only when they run it (stock solvers come
 # with OpenFOAM), so a solver change does not make finished stock-solver cases stale.
-SOLVER3D = _checked(_sweep3d.fidelity_solver, CFG3D, FID)
+SOLVER3D = _checked(_sweep3d.fidelity_solver, CFG3D, FID) if HAS3D else None
 CFD3D_SOLVER_INPUT = [SOLVER_STAMP] if SOLVER3D in _sweep3d.PROJECT_SOLVERS else []
-MPI_NP = int(config["mpi_processes"][FID])
-FLIGHT_SET = config["flights"][FID]
+if HAS3D and not (FID in config["mpi_processes"] and FID in config["flights"]):
+    raise _WorkflowError(f"bad configuration: config/config.yaml: mpi_processes and flights need a '{FID}' "
+                         f"entry (a level with 3-D cases in {config['cfd3d_settings']})")
+MPI_NP = int(config["mpi_processes"].get(FID, 1))
+FLIGHT_SET = config["flights"].get(FID, {"scenarios": [], "duration_s": 0.0})
 # the vehicle's name names its calibration file (checked like every name that becomes a path)
 VEHICLE_NAME = _checked(_check_name, _checked(_load_vehicle, config["vehicle"]).name, config["vehicle"], "name")
 CALIBRATION = f"{TABLES}/calibration/{VEHICLE_NAME}.json"

@@ -14,8 +14,11 @@ $defs:
 properties:
   fidelity:
     type: string
-    enum: [quick, default, paper]
-    description: quick (whole DAG in minutes), default (the shipped tables), paper (cluster)
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: >-
+      a level of cfd2d_settings (common.smk checks it there): quick (whole DAG in minutes),
+      default (the shipped tables), paper (cluster), or a 2-D-only level such as samara
+      (the maple seed's section table: ship_tables)
   vehicle: {$ref: "#/$defs/path"}
   results: {$ref: "#/$defs/path"}
   cfd2d_settings: {$ref: "#/$defs/path"}

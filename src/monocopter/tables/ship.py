@@ -79,7 +79,7 @@ def ship(src: Path, dest: Path) -> list[Path]:
         report = Path(src) / f"report_{section}"
         if report.is_dir():
             for f in sorted(report.iterdir()):
-                if f.is_file():
+                if f.is_file() and not f.name.startswith("."):      # not snakemake's directory stamp
                     with atomic_path(Path(dest) / "reports" / f.name) as tmp:
                         shutil.copyfile(f, tmp)
                     out.append(Path(dest) / "reports" / f.name)
