@@ -260,14 +260,19 @@ def _fmt_table(summary: dict) -> list[str]:
     return lines
 
 
+def attached_misses(pred: dict, c: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """(signed held-out error, mask of attached points beyond the target, the CFD points' u95
+    or None) of coefficient c ("cl" or "cd"): the one definition of a miss of the accuracy target."""
+    err = pred["loo_" + c] - pred["cfd_" + c]
+    tol = CL_TARGET if c == "cl" else cd_tolerance(pred["cfd_cd"])
+    return err, (pred["region"] == "attached") & (np.abs(err) > tol), pred.get("u95_" + c)
+
+
 def _misses(pred: dict, limit: int = 12) -> list[str]:
     out = []
-    m = pred["region"] == "attached"
     for c in ("cl", "cd"):
-        err = pred["loo_" + c] - pred["cfd_" + c]
-        tol = CL_TARGET if c == "cl" else cd_tolerance(pred["cfd_cd"])
-        bad = np.where(m & (np.abs(err) > tol))[0]
-        u = pred.get("u95_" + c)
+        err, miss, u = attached_misses(pred, c)
+        bad = np.where(miss)[0]
         for k in bad[:limit]:
             uk = float(u[k]) if u is not None else float("nan")
             out.append(f"- {c}: Re {pred['re'][k]:.0f}, flap {np.degrees(pred['flap'][k]):+.1f} deg, "
@@ -287,13 +292,9 @@ def misses_within_u95(pred: dict) -> dict:
     """Per coefficient: attached held-out misses (beyond the target) and how many of them lie
     within the CFD point's own 95 % half-width (the 'or' of the accuracy target)."""
     out = {}
-    m = pred["region"] == "attached"
     for c in ("cl", "cd"):
-        err = np.abs(pred["loo_" + c] - pred["cfd_" + c])
-        tol = CL_TARGET if c == "cl" else cd_tolerance(pred["cfd_cd"])
-        bad = m & (err > tol)
-        u = pred.get("u95_" + c)
-        within = bad & (err <= u) if u is not None else np.zeros_like(bad)
+        err, bad, u = attached_misses(pred, c)
+        within = bad & (np.abs(err) <= u) if u is not None else np.zeros_like(bad)
         out[c] = {"misses": int(bad.sum()), "within_u95": int(np.sum(within))}
     return out
 
