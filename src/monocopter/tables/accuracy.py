@@ -260,6 +260,9 @@ def _fmt_table(summary: dict) -> list[str]:
     return lines
 
 
+U95_SHOWN = 1e-4      # below it a mean is a settled value: a miss's multiple of it says nothing
+
+
 def attached_misses(pred: dict, c: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """(signed held-out error, mask of attached points beyond the target, the CFD points' u95
     or None) of coefficient c ("cl" or "cd"): the one definition of a miss of the accuracy target."""
@@ -279,8 +282,8 @@ def _misses(pred: dict, limit: int = 12) -> list[str]:
                        f"alpha {np.degrees(pred['alpha'][k]):+.2f} deg: CFD {pred['cfd_' + c][k]:.4f}, "
                        f"held-out {pred['loo_' + c][k]:.4f}"
                        + (f"; the CFD mean's u95 {uk:.4f}: the miss is {abs(err[k]) / uk:.1f} x u95"
-                          + (", within it" if abs(err[k]) <= uk else "") if np.isfinite(uk) and uk > 1e-9 else
-                          "; a steady CFD value (no averaging uncertainty)" if np.isfinite(uk) else
+                          + (", within it" if abs(err[k]) <= uk else "") if np.isfinite(uk) and uk >= U95_SHOWN else
+                          f"; a settled CFD value (u95 below {U95_SHOWN:g})" if np.isfinite(uk) else
                           "; the CFD mean states no u95")
                        + (" (sweep end: extrapolated)" if pred.get("end") is not None and pred["end"][k] else ""))
         if bad.size > limit:
