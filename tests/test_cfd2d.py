@@ -110,6 +110,11 @@ def test_gci_recovers_second_order():
     assert g.phi_ext == pytest.approx(1.0, abs=1e-9)
     assert not g.oscillatory
     assert g.gci_fine == pytest.approx(1.25 * abs(phi[0] - phi[1]) / phi[0] / (2.0 - 1.0), rel=1e-6)
+    assert not g.diverging and "diverging" not in g.note
+    # the same values read fine-to-coarse the other way round: the error grows as the grid
+    # refines; |ln|e32/e21|| still gives p = 2, so only the flag tells
+    d = gci3(phi[2], phi[1], phi[0], *n)
+    assert d.p == pytest.approx(2.0, abs=1e-6) and d.diverging and "diverging" in d.note
 
 
 # ------------------------------------------------------------------ polar format

@@ -90,6 +90,12 @@ def test_gci_outside_the_asymptotic_range_or_with_a_level_missing_says_so(tmp_pa
     g = rec["anchors"][0]["loads"]["F"]
     assert g["p"] == pytest.approx(3.5, rel=1e-6) and g["asymptotic"] is False
     assert g["safety"] == 3.0 and g["p_used"] == gci_family.P_FORMAL
+    # diverging: the error grows as h shrinks (order -1).  Celik's |ln|e32/e21|| gives p = +1, the
+    # formal order itself, so only the explicit check keeps it out of the asymptotic range
+    rec = gci_family.family_record(anchors, _level_results(tmp_path / "d", cfg, p_true=-1.0))
+    g = rec["anchors"][0]["loads"]["F"]
+    assert g["p"] == pytest.approx(1.0, rel=1e-6) and g["diverging"] is True and g["asymptotic"] is False
+    assert g["safety"] == 3.0 and "diverging" in gci_family.to_markdown(rec)
     two = _level_results(tmp_path / "b", cfg, p_true=1.0, levels=("fam1", "fam2"))
     rec = gci_family.family_record(anchors, {**two, "fam3": tmp_path / "empty"})
     a = rec["anchors"][1]

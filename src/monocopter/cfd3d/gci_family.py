@@ -110,8 +110,9 @@ def load_gci(load: str, levels: list[str], found: dict[str, dict], p_formal: flo
     if len(present) >= 3:
         coarse = present[-3]
         g = gci3_h(vals[fine], vals[med], vals[coarse], h[fine], h[med], h[coarse])
-        rec.update(p=g.p, oscillatory=bool(g.oscillatory), note=g.note)
-        ok = (not g.oscillatory and math.isfinite(g.p) and 0.5 * p_formal <= g.p <= 2.0 * p_formal)
+        # Celik's order takes |ln|e32/e21||: a diverging load still gets a positive p (gci3_h names it)
+        rec.update(p=g.p, oscillatory=bool(g.oscillatory), note=g.note, diverging=bool(g.diverging))
+        ok = (not g.oscillatory and not g.diverging and math.isfinite(g.p) and 0.5 * p_formal <= g.p <= 2.0 * p_formal)
         rec["asymptotic"] = bool(ok)
         p, fs = (g.p, SAFETY_ASYMPTOTIC) if ok else (p_formal, SAFETY_OTHER)
         rec["method"] = "three levels, observed order" if ok else "three levels outside the asymptotic range: formal order, Fs 3"
@@ -165,7 +166,8 @@ def record_rows(rec: dict) -> list[dict]:
         for ld, g in a["loads"].items():
             row = {**a["state"], "load": ld, "missing_levels": " ".join(a["missing_levels"]),
                    "p": g["p"], "phi_ext": g["phi_ext"], "safety": g["safety"], "asymptotic": g["asymptotic"],
-                   "oscillatory": g["oscillatory"], "method": g["method"]}
+                   "oscillatory": g["oscillatory"], "diverging": g.get("diverging"), "method": g["method"],
+                   "note": g.get("note", "")}
             for lv in rec["levels"]:
                 row[f"{lv}"] = g["values"].get(lv, math.nan)
                 row[f"gci_{lv}"] = g["gci_level"].get(lv, math.nan)
@@ -175,14 +177,15 @@ def record_rows(rec: dict) -> list[dict]:
 
 def to_markdown(rec: dict) -> str:
     lv = rec["levels"]
-    head = ["rpm", "feather_deg", "load"] + lv + ["p", "extrapolated"] + [f"GCI {x}" for x in lv] + ["asymptotic", "method"]
+    head = (["rpm", "feather_deg", "load"] + lv + ["p", "extrapolated"] + [f"GCI {x}" for x in lv]
+            + ["asymptotic", "method", "note"])
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in record_rows(rec):
         if r["load"] not in ("F", "Fz_N", "Fx_N", "Mz_Nm"):
             continue
         cells = [f"{r['rpm']:g}", f"{r['feather_deg']:g}", r["load"]] + [f"{r[x]:.4g}" for x in lv]
         cells += [f"{r['p']:.2f}", f"{r['phi_ext']:.4g}"] + [f"{100 * r['gci_' + x]:.1f} %" for x in lv]
-        cells += [str(r["asymptotic"]), r["method"]]
+        cells += [str(r["asymptotic"]), r["method"], r["note"]]
         lines.append("| " + " | ".join(cells) + " |")
     notes = [f"- {a['state']['rpm']:g} RPM, feather {a['state']['feather_deg']:g} deg: missing "
              + ", ".join(a["missing_levels"]) for a in rec["anchors"] if a["missing_levels"]]

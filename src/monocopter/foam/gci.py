@@ -5,7 +5,8 @@ h = (A / N)^(1/2) in 2-D.  The apparent order p solves
     p = |ln|e32 / e21| + q(p)| / ln r21,  q(p) = ln((r21^p - s) / (r32^p - s)),  s = sign(e32 / e21)
 with e21 = phi2 - phi1, e32 = phi3 - phi2.  Then the extrapolated value
 phi_ext = (r21^p phi1 - phi2) / (r21^p - 1), the relative error e_a = |(phi1 - phi2) / phi1|
-and GCI_fine = 1.25 e_a / (r21^p - 1).  Oscillatory convergence (s < 0) is flagged.
+and GCI_fine = 1.25 e_a / (r21^p - 1).  Oscillatory convergence (s < 0) is flagged, and so
+is divergence (|e21| > |e32|), which the absolute value in p would otherwise hide.
 Used by the 2-D mesh study (cfd2d.gci_study) and the 3-D one (cfd3d.mesh_levels).
 """
 from __future__ import annotations
@@ -27,6 +28,7 @@ class GCIResult:
     gci_fine: float
     oscillatory: bool
     note: str = ""
+    diverging: bool = False              # |e21| > |e32|: the finer step moves it more
 
 
 def gci3(phi1: float, phi2: float, phi3: float, n1: int, n2: int, n3: int, area: float = 1.0,
@@ -62,4 +64,8 @@ def gci3_h(phi1: float, phi2: float, phi3: float, h1: float, h2: float, h3: floa
     e_a = abs((phi1 - phi2) / phi1) if phi1 != 0 else math.inf
     e_ext = abs((phi_ext - phi1) / phi_ext) if phi_ext != 0 else math.inf
     gci = safety * e_a / (rp - 1.0)
-    return GCIResult((phi1, phi2, phi3), (h1, h2, h3), r21, r32, p, phi_ext, e_a, e_ext, gci, s < 0, note)
+    diverging = abs(e21) > abs(e32)
+    if diverging:
+        note = "; ".join(n for n in (note, "diverging: the finer step changes it more than the coarser "
+                                           "(not in the asymptotic range)") if n)
+    return GCIResult((phi1, phi2, phi3), (h1, h2, h3), r21, r32, p, phi_ext, e_a, e_ext, gci, s < 0, note, diverging)
