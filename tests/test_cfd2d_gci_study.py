@@ -72,3 +72,16 @@ def test_a_finer_level_check_is_reported_against_the_finest_of_the_three(tmp_pat
     from monocopter.cfd2d.sweep2d import gci_cases
     cases = gci_cases({"gci": cfg})
     assert [c["mesh_level"] for c in cases] == [0, 1, 2, 3]
+
+
+def test_a_diverging_attached_point_is_named_in_the_recommendation():
+    from monocopter.cfd2d.gci_study import _diverging_words
+    from monocopter.foam.gci import gci3
+    n = [40000, 20000, 10000]
+    fine_moves_most = gci3(0.817, 0.583, 0.562, *n)        # alpha 4 deg: the bubble reattaches on L2 only
+    converging = gci3(0.200, 0.208, 0.261, *n)             # alpha 0 deg
+    entries = [{"flap_deg": 0.0, "alpha_deg": a, "attached": True, "coefficients": {"cl": {"note": g.note}}}
+               for a, g in ((0.0, converging), (4.0, fine_moves_most))]
+    words = _diverging_words(entries)
+    assert "(0, 4) diverges" in words and "(0, 0)" not in words
+    assert _diverging_words(entries[:1]) == ""

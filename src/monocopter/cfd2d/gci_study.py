@@ -100,6 +100,15 @@ def recommend_level(entries: list[dict], levels: list[int], target: float = 0.05
             "points": [(e["flap_deg"], e["alpha_deg"]) for e in attached]}
 
 
+def _diverging_words(entries: list[dict]) -> str:
+    """A caveat for attached points whose cl diverges over the levels: their extrapolated value,
+    and so the level recommendation there, is not an estimate of the error."""
+    pts = [f"({e['flap_deg']:g}, {e['alpha_deg']:g})" for e in entries
+           if e["attached"] and "diverging" in (e.get("coefficients", {}).get("cl", {}).get("note") or "")]
+    return (f" The cl of {', '.join(pts)} diverges over the three levels: its extrapolated value is not an "
+            "estimate of the error, and the finer-level checks below stand in for it.") if pts else ""
+
+
 def _finite(o):
     """JSON-safe copy: non-finite floats become null, tuple keys strings."""
     if isinstance(o, float):
@@ -148,7 +157,8 @@ def write_report(entries: list[dict], gci_cfg: dict, report: Path, target: float
         worst = ", ".join(f"L{k} {100 * v:.1f} %" for k, v in sorted(rec["worst_attached_cl_error"].items()))
         L += [f"Attached points {rec['points']}: worst cl error against the extrapolated value {worst}. "
               f"Coarsest level within {100 * target:g} %: "
-              f"{'level ' + str(rec['level']) if rec['level'] is not None else 'none of them'}.", ""]
+              f"{'level ' + str(rec['level']) if rec['level'] is not None else 'none of them'}."
+              + _diverging_words(entries), ""]
     checked = [e for e in entries if e.get("checks")]
     if checked:
         L += ["## Finer-level checks", "",
