@@ -96,6 +96,17 @@ def test_gci_outside_the_asymptotic_range_or_with_a_level_missing_says_so(tmp_pa
     g = rec["anchors"][0]["loads"]["F"]
     assert g["p"] == pytest.approx(1.0, rel=1e-6) and g["diverging"] is True and g["asymptotic"] is False
     assert g["safety"] == 3.0 and "diverging" in gci_family.to_markdown(rec)
+    assert rec["anchors"][0]["unconverged_levels"] == []
+    # an unconverged finest level (a SIMPLE solve that cycles, recorded by hand) counts and is named
+    folders = _level_results(tmp_path / "u", cfg, p_true=1.0)
+    for f in (folders["fam3"]).glob("*/result.json"):
+        r = json.loads(f.read_text())
+        f.write_text(json.dumps({**r, "status": "unconverged", "reason": "|F| swings by 3.3 %"}))
+    rec = gci_family.family_record(anchors, folders)
+    a = rec["anchors"][0]
+    assert a["unconverged_levels"] == ["fam3"] and "fam3" not in a["missing_levels"]
+    assert math.isfinite(a["loads"]["F"]["gci_level"]["fam3"])
+    assert "fam3 unconverged (|F| swings by 3.3 %): its value enters the GCI, flagged" in gci_family.to_markdown(rec)
     two = _level_results(tmp_path / "b", cfg, p_true=1.0, levels=("fam1", "fam2"))
     rec = gci_family.family_record(anchors, {**two, "fam3": tmp_path / "empty"})
     a = rec["anchors"][1]
@@ -191,3 +202,47 @@ def test_a_record_inside_the_repository_is_named_repo_relative(tmp_path):
     assert shown_path(tables_dir() / "cfd3d" / "gci_family.json") == "tables/cfd3d/gci_family.json"
     assert not shown_path(tables_dir() / "x.json").startswith(str(project_root()))
     assert shown_path(tmp_path / "gci.json") == str((tmp_path / "gci.json").resolve())     # outside: absolute
+
+
+def _fake_simple_folder(sdir, spec, its, fz):
+    """A SIMPLE case folder as `sweep3d case` leaves it when stopped: the facts, one whole written
+    iteration in each processor folder, and the forces function object's history."""
+    from dataclasses import asdict
+    (sdir / "postProcessing" / "forces" / "0").mkdir(parents=True)
+    (sdir / case3d.CASE_FACTS).write_text(json.dumps({"spec": asdict(spec), "cells": 1234}))
+    end = "\n// ************************************************************************* //\n"
+    for k in range(spec.nprocs):
+        t = sdir / f"processor{k}" / str(int(its[-1]) // 50 * 50)
+        t.mkdir(parents=True)
+        (t / "p").write_text("p" + end)
+        (sdir / f"processor{k}" / "constant" / "polyMesh").mkdir(parents=True)
+        (sdir / f"processor{k}" / "constant" / "polyMesh" / "owner").write_text("owner" + end)
+    head = "# Force\n# CofR : (0 0 0)\n#\n# Time\t(total_x total_y total_z)\t(pressure_x pressure_y pressure_z)\t(viscous_x viscous_y viscous_z)\n"
+    for name, rows in (("force.dat", [(0.1, 0.0, z) for z in fz]), ("moment.dat", [(0.0, 0.0, -0.01)] * len(fz))):
+        (sdir / "postProcessing" / "forces" / "0" / name).write_text(
+            head + "".join(f"{i:g}\t({x:.8e} {y:.8e} {z:.8e})\t(0 0 0)\t(0 0 0)\n" for i, (x, y, z) in zip(its, rows)))
+
+
+def test_a_simple_solve_stopped_by_hand_is_recorded_as_it_stands(tmp_path):
+    """record-steady judges the iterations a stopped SIMPLE solve ran with the sweep's own rule:
+    one that cycles by 4 % is recorded unconverged with its swing and where it stopped, one that
+    has settled is ok; it runs no solver, and refuses a folder without a solve of that state."""
+    cfg = sweep3d.load_config()
+    _, spec = sweep3d.case_spec(cfg, "gci", "anchors-01", 2, None, "fam3")
+    its = np.arange(1, 2301, dtype=float)
+    for name, fz in (("cycling", 0.40 * (1 + 0.02 * np.sin(2 * np.pi * its / 130))),
+                     ("settled", 0.40 * (1 + 0.3 * np.exp(-its / 200)))):
+        out = tmp_path / name
+        _fake_simple_folder(out / "anchors-01" / "steady", spec, its, fz)
+        r = sweep3d.record_steady(cfg, "gci", "anchors-01", out, nprocs=2, mesh="fam3")
+        assert json.loads((out / "anchors-01" / "result.json").read_text())["status"] == r["status"]
+        assert r["method"] == "steady" and r["stopped_by_hand"] and r["settings"]["iterations"] == 2300
+        assert "stopped by hand at iteration 2300 of 6000" in r["reason"]
+        assert r["force_w_N"][2] == pytest.approx(0.40, rel=0.01)
+        if name == "cycling":
+            mag = np.hypot(0.1, fz[-400:])                  # |F| over the averaging span (4 windows of 100)
+            assert r["status"] == "unconverged" and f"swings by {100 * np.ptp(mag) / mag.mean():.1f} %" in r["reason"]
+        else:
+            assert r["status"] == "ok" and r["reason"].startswith("settled")
+    with pytest.raises(sweep3d.InputError, match="none of this state, mesh and process count"):
+        sweep3d.record_steady(cfg, "gci", "anchors-00", tmp_path / "cycling", nprocs=2, mesh="fam3")

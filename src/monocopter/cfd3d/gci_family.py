@@ -6,7 +6,8 @@
 The `gci` block of config/cfd3d.yaml names the anchor states (600 RPM, feather 5 and
 20 deg) and, per family level, where its results are: a sweep3d results folder
 (<case>/result.json) or a force table (cfd3d_<fidelity>.csv).  The same state is
-looked up on every level; failed results do not count.  For every load (|F|, |M| and
+looked up on every level; failed results do not count, unconverged ones count and are
+named (`unconverged_levels`, and a note in the markdown).  For every load (|F|, |M| and
 the six components) the record gives the value per level, the apparent order p and
 the extrapolated value (foam.gci.gci3_h, the cell size at the wing as h), and each
 level's GCI
@@ -85,7 +86,7 @@ def level_results(source: Path, level: str) -> list[dict]:
         if s.get("mesh") != level:
             continue
         out.append({**{k: s[k] for k in STATE_KEYS}, "pivot_r_m": s.get("pivot_r_m"), "status": r["status"],
-                    "source": str(p), "method": r.get("method", "transient"),
+                    "source": str(p), "method": r.get("method", "transient"), "reason": r.get("reason", ""),
                     "loads": _loads_of(r["force_w_N"], r["moment_w_Nm"])})
     return out
 
@@ -145,11 +146,15 @@ def family_record(anchors: list[dict], levels: dict[str, Path]) -> dict:
             if hits:
                 found[lv] = hits[-1]["loads"]
                 sources[lv] = {k: hits[-1].get(k, "transient") for k in ("source", "status", "method")}
+                sources[lv]["reason"] = hits[-1].get("reason", "")
             else:
                 missing.append(lv)
         steady = bool(sources) and all(src["method"] == "steady" for src in sources.values())
         p_formal = P_FORMAL_STEADY if steady else P_FORMAL
+        # an unconverged level (not periodic, or a SIMPLE solve that cycles) counts, and is named
+        unconverged = [lv for lv, src in sources.items() if src["status"] != "ok"]
         out.append({"state": {k: a[k] for k in STATE_KEYS}, "levels": sources, "missing_levels": missing,
+                    "unconverged_levels": unconverged,
                     "p_formal": p_formal, "loads": {ld: load_gci(ld, names, found, p_formal) for ld in LOADS}})
     return {"what": "grid convergence of the 3-D CFD over the mesh family at the anchor states; gci_level: "
                     "Fs |phi_ext - phi_k| / (|F| or |M| of level k), a fraction (95 %)",
@@ -189,6 +194,9 @@ def to_markdown(rec: dict) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     notes = [f"- {a['state']['rpm']:g} RPM, feather {a['state']['feather_deg']:g} deg: missing "
              + ", ".join(a["missing_levels"]) for a in rec["anchors"] if a["missing_levels"]]
+    notes += [f"- {a['state']['rpm']:g} RPM, feather {a['state']['feather_deg']:g} deg: {lv} {a['levels'][lv]['status']} "
+              f"({a['levels'][lv]['reason']}): its value enters the GCI, flagged"
+              for a in rec["anchors"] for lv in a.get("unconverged_levels", [])]
     return ("GCI of each level: Fs |extrapolated - value| / |F| (forces) or |M| (moments) of that level; "
             f"ratio {rec['ratio']}, formal order {rec['p_formal']}.\n\n" + "\n".join(lines) + "\n"
             + ("\n" + "\n".join(notes) + "\n" if notes else ""))

@@ -210,6 +210,45 @@ def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | Non
     return result
 
 
+def record_steady(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | None = None,
+                  mesh: str | None = None) -> dict:
+    """Record a SIMPLE solve of this case that was stopped before its settings' end, as it
+    stands, in <out>/<case_id>/result.json; runs no solver.
+
+    For a solve that cycles instead of settling where the transient that would follow is beyond
+    the machine (fam3 at 600 RPM, feather 20 deg: docs/cfd3d.md).  It is judged by the same
+    rule as every SIMPLE result (steady3d.assess, over the iterations it ran), so a cycling one
+    is recorded `unconverged` with its swing in the reason: flagged, never passed off as settled.
+    The folder must hold a solve of this state, mesh and process count (steady3d.resume_iteration)."""
+    from ..atomic import write_text
+    from ..vehicle import load_vehicle, vehicle_fingerprint
+    from . import steady3d
+    sweep, spec = case_spec(cfg, fidelity, case_id, nprocs, None, mesh)
+    steady = steady_settings(cfg, fidelity)
+    root = Path(out) / case_id
+    sdir = root / "steady"
+    if steady is None:
+        raise InputError(cfg["_source"], f"fidelities.{fidelity}.steady", "missing", "a level with a steady block")
+    last = steady3d.resume_iteration(spec, sdir)
+    if last is None:
+        raise InputError(str(sdir), "steady solve", "none of this state, mesh and process count",
+                         "the folder an interrupted `sweep3d case` of the same case left")
+    facts = json.loads((sdir / case3d.CASE_FACTS).read_text())
+    it, F, M = forces3d.read_history(sdir, facts)
+    ran = replace(steady, iterations=int(it[-1]) if len(it) else last)
+    a = steady3d.assess(it, F, M, ran, forces3d.force_bound_of(load_vehicle(spec.vehicle), spec, facts),
+                        facts.get("error"))
+    a = replace(a, reason=f"{a.reason}; SIMPLE stopped by hand at iteration {ran.iterations} of {steady.iterations}")
+    result = {"case": case_id, "sweep": sweep, "fidelity": fidelity, "spec": asdict(spec),
+              "vehicle_sha256": vehicle_fingerprint(spec.vehicle), **_loads(a, spec), "method": "steady",
+              "solver_run": "simpleFoam-MRF", "settings": asdict(ran), "t_end_s": None,
+              "cells": facts.get("cells") or case3d.n_cells(sdir / "processor0" if spec.nprocs > 1 else sdir),
+              "wall_time_s": None, "cpu_s": None, "resumed_from_s": None, "stopped_by_hand": True,
+              "history": _thin(it, F, M, "iteration")}
+    write_text(root / "result.json", json.dumps(result, indent=1))
+    return result
+
+
 def _same_steady(recorded: dict | None, steady) -> bool:
     """An unsettled attempt stands for the same settings; where SIMPLE is checked for an early
     stop (check_every) does not change an attempt that ran to its end."""
@@ -357,7 +396,7 @@ def restore(cfg: dict, fidelity: str, records: Path, out: Path) -> tuple[list[Pa
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m monocopter.cfd3d.sweep3d", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("list", "case", "collect", "run", "restore"):
+    for name in ("list", "case", "collect", "run", "restore", "record-steady"):
         p = sub.add_parser(name)
         p.add_argument("--config", default=None, help="sweep configuration (default config/cfd3d.yaml)")
         p.add_argument("--fidelity", default="quick", help="quick, default or paper")
@@ -371,6 +410,11 @@ def main(argv=None) -> int:
                            help="run on this mesh level instead of the fidelity's (the GCI's finer levels)")
         if name == "case":
             p.add_argument("--case", required=True)
+        if name == "record-steady":     # a SIMPLE solve stopped by hand, recorded as it stands (no solver runs)
+            p.add_argument("--case", required=True)
+            p.add_argument("--out", default=None, help="results folder (default results/cfd3d/<fidelity>)")
+            p.add_argument("--np", type=int, default=None, dest="nprocs", help="the processes it ran with")
+            p.add_argument("--mesh", default=None, choices=tuple(case3d.mesh3d.LEVELS))
         if name == "restore":
             p.add_argument("--from", dest="records", required=True,
                            help="folder of committed results, e.g. tables/cfd3d_runs/default")
@@ -398,6 +442,9 @@ def main(argv=None) -> int:
                                 a.keep_fields, a.mesh)
                     bar.say(f"{cid}: {r['status']} ({r['reason']}) F_w={np.round(r['force_w_N'], 5).tolist()} N")
                     bar.advance()
+        elif a.cmd == "record-steady":
+            r = record_steady(cfg, a.fidelity, a.case, Path(a.out or default_out), a.nprocs, a.mesh)
+            print(f"{a.case}: {r['status']} ({r['reason']}) F_w={np.round(r['force_w_N'], 5).tolist()} N")
         elif a.cmd == "restore":
             if not Path(a.records).is_dir():
                 raise InputError("--from", "records", a.records, "an existing folder of result.json copies")
