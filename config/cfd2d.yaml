@@ -29,9 +29,9 @@ gci:                            # grid-convergence study (levels 0, 1, 2; sweep2
     - {flap_deg: 0, alpha_deg: 4, attached: true}
     - {flap_deg: 0, alpha_deg: 8}     # laminar bubble / trailing-edge separation
     - {flap_deg: 0, alpha_deg: 12}    # stall
+    - {flap_deg: 20, alpha_deg: 4}    # flap trailing edge down (the flaps first: attached, about
+    - {flap_deg: -20, alpha_deg: 4}   # 1,100 CPU s each over the 3 levels; the shedding point 2,000)
     - {flap_deg: 0, alpha_deg: 20}    # post-stall shedding
-    - {flap_deg: 20, alpha_deg: 4}    # flap trailing edge down
-    - {flap_deg: -20, alpha_deg: 4}   # flap trailing edge up
     - {flap_deg: 0, alpha_deg: 14}    # stall (second point; runs last, the list is the run order)
   levels: [0, 1, 2]
   # a finer level where the three are not in the asymptotic range (alpha 4: the bubble
