@@ -697,10 +697,12 @@ def test_shipping_tables_is_all_or_nothing(tmp_path, monkeypatch):
     built = _copy_table(tmp_path / "built").parent
     (built / "report_naca4406").mkdir()
     (built / "report_naca4406" / "naca4406-accuracy.md").write_text("# accuracy\n")
+    (built / "report_naca4406" / ".snakemake_timestamp").write_text("")     # the workflow's directory stamp
     dest = tmp_path / "shipped"
     assert ship_main(["--from", str(built), "--to", str(dest)]) == 0
     load_table(dest / "naca4406.json", section="naca4406")
     assert (dest / "reports" / "naca4406-accuracy.md").is_file()
+    assert not (dest / "reports" / ".snakemake_timestamp").exists()            # not shipped
     shipped = snapshot(dest)
 
     grid = built / "naca4406.grid.csv"
