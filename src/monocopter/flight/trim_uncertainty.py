@@ -39,7 +39,6 @@ Z95 = 1.959963984540054            # two-sided 95 % of a normal distribution
 OUTPUTS = ("rpm", "feather_deg", "coning_deg", "prop_rpm")
 GP_LOADS = ("Fz", "Fx", "Mz", "Mx")
 GP_INDEX = (2, 0, 5, 3)            # their places in the 6 wind-frame components
-BEYOND = "no trim"                 # a note's opening: this source's band passes the trim envelope
 UNSTATED = "the tables state no uncertainty (no accuracy block, or analytic sections): not in the band"
 
 
@@ -70,6 +69,7 @@ class Source:
     unit: str
     effect: np.ndarray = field(default_factory=lambda: np.zeros(len(OUTPUTS)))   # 1-std effect on OUTPUTS
     note: str = ""
+    beyond: str = ""           # where its band passes the trim envelope ("no trim at +1 std ..."), else ""
 
 
 def gp_std_at(record: dict, tr) -> np.ndarray:
@@ -117,9 +117,7 @@ class TrimBand:
                 "band95": dict(zip(OUTPUTS, self.half_width.tolist())),
                 "std": dict(zip(OUTPUTS, self.std.tolist())),
                 "failed": [f"{s.name}: {s.note}" for s in self.sources if not np.all(np.isfinite(s.effect))],
-                "beyond_envelope": [f"{s.name}: " + s.note[s.note.index(BEYOND):].split(" (")[0]
-                                    for s in self.sources
-                                    if np.all(np.isfinite(s.effect)) and BEYOND in s.note],
+                "beyond_envelope": [f"{s.name}: {s.beyond}" for s in self.sources if s.beyond],
                 "unstated": [s.name for s in self.sources if s.note == UNSTATED],
                 "sources": [{"name": s.name, "std": s.std, "unit": s.unit,
                              "effect_1std": dict(zip(OUTPUTS, s.effect.tolist())), "note": s.note}
@@ -139,34 +137,29 @@ def trim_band(vehicle, inflow: str, record: dict | None, nominal=None, scale: fl
     weight = mass_properties(vehicle).mass * G0
     sources = []
 
-    def effect(make_model) -> tuple[np.ndarray, str]:
+    def effect(make_model) -> tuple[np.ndarray, str, str]:
         """1-std effect by central differences.  Where -1 or +1 std has no trim (the motor cannot
-        hold the rate), the step halves down to 1/8 std for the derivative, and the note says
-        that the band reaches past the vehicle's trim envelope."""
+        hold the rate), the step halves down to 1/8 std for the derivative, and the third item
+        says where the band passes the vehicle's trim envelope.  Returns (effect, note, beyond)."""
         def trimmed(sign):
             return trim_outputs(trim_hover(vehicle, make_model(sign), guess=guess))
-        fails = []
+        out, fails = {}, []
         for sign in (-1.0, 1.0):
             try:
-                out = trimmed(sign)
+                out[sign] = trimmed(sign)
             except SimulationError as exc:
                 fails.append((sign, exc))
-                continue
-            if sign < 0:
-                lo = out
-            else:
-                hi = out
         if not fails:
-            return (hi - lo) / 2, ""
+            return (out[1.0] - out[-1.0]) / 2, "", ""
         where = " and ".join(f"{s:+g} std" for s, _ in fails)
+        beyond = f"no trim at {where} of {scale:g} x this source"
         for h in (0.5, 0.25, 0.125):
             try:
                 lo, hi = trimmed(-h), trimmed(h)
             except SimulationError:
                 continue
-            return (hi - lo) / (2 * h), (f"{BEYOND} at {where} of {scale:g} x this source "
-                                         f"({fails[0][1]}); its 1-std effect is the slope over +-{h:g} std")
-        return np.full(len(OUTPUTS), np.nan), f"no trim at {where} nor within 1/8 std: {fails[0][1]}"
+            return (hi - lo) / (2 * h), f"{beyond} ({fails[0][1]}); its 1-std effect is the slope over +-{h:g} std", beyond
+        return np.full(len(OUTPUTS), np.nan), f"no trim at {where} nor within 1/8 std: {fails[0][1]}", ""
 
     if parameters and record is not None:
         from ..calibrate.apply import with_correction
@@ -187,7 +180,7 @@ def trim_band(vehicle, inflow: str, record: dict | None, nominal=None, scale: fl
                 def model(sign, d=scale * d):
                     moved = np.clip(mean + sign * d, box[:, 0], box[:, 1])     # the fit's box truncates it
                     return make_aero(vehicle, inflow, calibration=with_correction(record, Correction(*moved)))
-                s.effect, note = effect(model)
+                s.effect, note, s.beyond = effect(model)
                 s.note = "; ".join(n for n in (s.note, note) if n)
             sources.append(s)
     if gp and record is not None:
@@ -200,7 +193,7 @@ def trim_band(vehicle, inflow: str, record: dict | None, nominal=None, scale: fl
                     d = np.zeros(6)
                     d[GP_INDEX[k]] = sign * std[k]
                     return LoadOffsetAero(aero, d, tr0.rpm)
-                s.effect, note = effect(model)
+                s.effect, note, s.beyond = effect(model)
                 s.note = "; ".join(n for n in (s.note, note) if n)
             sources.append(s)
     if tables:
@@ -215,7 +208,7 @@ def trim_band(vehicle, inflow: str, record: dict | None, nominal=None, scale: fl
                     off = {f"{coef}_offset": sign * d}
                     return make_aero(vehicle, inflow, section_models=corrected_sections(base, Correction(), **off),
                                      calibration=record)
-                s.effect, note = effect(model)
+                s.effect, note, s.beyond = effect(model)
                 s.note = note or s.note
             sources.append(s)
     return TrimBand(x0, sources, scale)
