@@ -101,3 +101,46 @@ def test_thin_airfoil_zero_lift_angle():
     assert math.degrees(tr.thin_airfoil_zero_lift("naca4406")) == pytest.approx(-4.1545, abs=2e-3)
     assert tr.thin_airfoil_zero_lift("naca4412") == pytest.approx(tr.thin_airfoil_zero_lift("naca4406"), abs=1e-12)
     assert tr.thin_airfoil_zero_lift("naca0012") == pytest.approx(0.0, abs=1e-12)
+
+
+def _fake_result(alpha, lift_n, mesh="fam1"):
+    """A result.json as record_case writes it, without OpenFOAM."""
+    import dataclasses
+    from monocopter.vehicle import vehicle_fingerprint
+    v = load_vehicle("samarai")
+    hc = tr.hover_condition(v)
+    q = 0.5 * v.air.density * hc.speed ** 2 * hc.area
+    spec = tr.TranslatingSpec(alpha_deg=alpha, mesh=mesh)
+    return {"spec": dataclasses.asdict(spec), "hover": dataclasses.asdict(hc),
+            "mesh_level": dataclasses.asdict(mesh3d.LEVELS[mesh]), "vehicle_sha256": vehicle_fingerprint("samarai"),
+            "cells": 1234, "layers": {}, "checkMesh": {}, "iterations_run": 800, "stopped_early": False,
+            "lift_N": lift_n, "drag_N": 0.1 * lift_n, "side_N": 0.0, "lift_spread": 0.01,
+            "CL": lift_n / q, "CD": 0.1 * lift_n / q, "wall_time_s": {}, "cpu_time_s": {"snappyHexMesh": 1.0, "simpleFoam": 2.0}}
+
+
+def test_a_recorded_table_is_re_referenced_with_its_cfd_kept(tmp_path):
+    """collect --recorded: the cases a table recorded give the same CFD columns as their folders did,
+    the references made anew; a table of another vehicle definition is refused."""
+    import json
+    from monocopter.errors import MonocopterError
+    work = tmp_path / "work"
+    res = _fake_result(5.0, 0.25)
+    d = work / tr.case_id(tr.TranslatingSpec(alpha_deg=5.0))
+    d.mkdir(parents=True)
+    (d / "result.json").write_text(json.dumps(res))
+    csv1, js1 = tr.collect("fam1", work, tmp_path / "a")
+    csv2, js2 = tr.collect("fam1", None, tmp_path / "b", recorded=js1)
+    assert csv2.read_text() == csv1.read_text()
+    p1, p2 = json.loads(js1.read_text()), json.loads(js2.read_text())
+    assert p2["cases"] == p1["cases"] and p2["cases_from"] == str(js1)
+    assert len(p2["section_table_sha256"]) == 64
+    p1["vehicle_sha256"] = "0" * 64
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(p1))
+    with pytest.raises(MonocopterError, match="another definition"):
+        tr.collect("fam1", None, tmp_path / "c", recorded=bad)
+    with pytest.raises(MonocopterError, match="not 'samarai' on fam2"):
+        tr.collect("fam2", None, tmp_path / "c", recorded=js1)
+    with pytest.raises(MonocopterError, match="--work"):
+        tr.collect("fam1", work, tmp_path / "c", recorded=js1)
+    assert not (tmp_path / "c").exists()

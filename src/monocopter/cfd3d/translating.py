@@ -347,14 +347,52 @@ COLUMNS = ("alpha_deg", "CL_cfd", "CD_cfd", "lift_spread", "CL_2d", "CL_be_none"
            "cells", "iterations", "cpu_s_mesh", "cpu_s_solve")
 
 
-def collect(mesh: str, work: Path, out: Path, vehicle: str = "samarai") -> tuple[Path, Path]:
-    """translating_<mesh>.csv and .json (provenance) from the result.json files under work."""
-    from ..atomic import write_text
-    results = []
-    for p in sorted(Path(work).glob(f"{vehicle}-{mesh}-alpha*/result.json")):
-        results.append(json.loads(p.read_text()))
+CASE_KEYS = ("spec", "cells", "layers", "checkMesh", "iterations_run", "stopped_early", "lift_N", "drag_N", "side_N",
+             "lift_spread", "wall_time_s", "cpu_time_s")
+
+
+def results_from_work(work: Path, mesh: str, vehicle: str = "samarai") -> list[dict]:
+    """The result.json of each case of this level under work (written by run_case or record_case)."""
+    results = [json.loads(p.read_text()) for p in sorted(Path(work).glob(f"{vehicle}-{mesh}-alpha*/result.json"))]
     if not results:
         raise MonocopterError(f"translating collect: no {vehicle}-{mesh}-alpha*/result.json under {work}")
+    return results
+
+
+def results_from_table(provenance: Path, mesh: str, vehicle: str = "samarai") -> list[dict]:
+    """The CFD results a shipped table recorded (its .json), to compare them with the reduced-order
+    models on today's section table without the case folders (which are not kept).  Refused when the
+    vehicle definition changed since the CFD ran, since the CFD would then be of another wing."""
+    from ..vehicle import vehicle_fingerprint
+    prov = json.loads(Path(provenance).read_text())
+    if prov.get("vehicle") != vehicle or prov.get("mesh_level", {}).get("name", mesh) != mesh:
+        raise MonocopterError(f"translating collect: {provenance} is of vehicle {prov.get('vehicle')!r}, "
+                              f"not {vehicle!r} on {mesh}")
+    if prov["vehicle_sha256"] != vehicle_fingerprint(vehicle):
+        raise MonocopterError(f"translating collect: {provenance} was run on another definition of vehicle "
+                              f"{vehicle!r} (vehicle_sha256 differs); re-run its cases")
+    hc = HoverCondition(**prov["hover"])
+    q = 0.5 * load_vehicle(vehicle).air.density * hc.speed ** 2 * hc.area
+    out = []
+    for case in prov["cases"]:
+        if case["spec"]["mesh"] != mesh:
+            raise MonocopterError(f"translating collect: {provenance} holds a case on {case['spec']['mesh']}, not {mesh}")
+        out.append({**case, "vehicle_sha256": prov["vehicle_sha256"], "mesh_level": prov["mesh_level"],
+                    "CL": case["lift_N"] / q, "CD": case["drag_N"] / q})
+    return out
+
+
+def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
+            recorded: Path | None = None) -> tuple[Path, Path]:
+    """translating_<mesh>.csv and .json (provenance) from the result.json files under work, or from
+    the cases a table already recorded (`recorded`, its .json): the references are always made anew
+    on today's section table."""
+    from ..atomic import write_text
+    from ..filehash import sha256_file
+    from ..tables.registry import table_path
+    if (work is None) == (recorded is None):
+        raise MonocopterError("translating collect: give the case folder (--work) or a recorded table (--recorded)")
+    results = results_from_work(work, mesh, vehicle) if recorded is None else results_from_table(recorded, mesh, vehicle)
     v = load_vehicle(vehicle)
     rows = []
     for r in sorted(results, key=lambda r: r["spec"]["alpha_deg"]):
@@ -382,7 +420,8 @@ def collect(mesh: str, work: Path, out: Path, vehicle: str = "samarai") -> tuple
     hc = hover_condition(v)
     prov = {
         "table": csv_path.name, "made": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "command": f"python -m monocopter.cfd3d.translating collect --mesh {mesh}",
+        "command": f"python -m monocopter.cfd3d.translating collect --mesh {mesh}"
+                   + (f" --recorded {recorded}" if recorded is not None else ""),
         "vehicle": vehicle, "vehicle_sha256": results[0]["vehicle_sha256"], "hover": dataclasses.asdict(hc),
         "solver": "simpleFoam (OpenFOAM v1912), laminar, SIMPLEC, linearUpwind (openfoam_cases/wing3d)",
         "mesh_level": results[0]["mesh_level"], "section_table": f"tables/{_section(v)[0]}.json",
@@ -392,8 +431,9 @@ def collect(mesh: str, work: Path, out: Path, vehicle: str = "samarai") -> tuple
                    "llt": "CL = cl(alpha - CL / (pi AR)), e = 1, cl of the table at the 75 %-span Re",
                    "llt_thin": "2 pi / (1 + 2 / AR) (alpha - alpha_L0), alpha_L0 of the camber line by "
                                "thin-airfoil theory (no viscous effects)"},
-        "cases": [{k: r[k] for k in ("spec", "cells", "layers", "checkMesh", "iterations_run", "stopped_early", "lift_N",
-                                     "drag_N", "side_N", "lift_spread", "wall_time_s", "cpu_time_s")} for r in results],
+        "section_table_sha256": sha256_file(table_path(_section(v)[0])),
+        "cases_from": str(recorded) if recorded is not None else "case folders",
+        "cases": [{k: r[k] for k in CASE_KEYS} for r in results],
     }
     json_path = write_text(out / f"translating_{mesh}.json", json.dumps(prov, indent=1))
     return csv_path, json_path
@@ -411,7 +451,9 @@ def main(argv=None) -> int:
     c.add_argument("--vehicle", default="samarai")
     k = sub.add_parser("collect", help="write the table from the cases' results")
     k.add_argument("--mesh", default="fam1")
-    k.add_argument("--work", type=Path, required=True)
+    k.add_argument("--work", type=Path, help="folder of the cases")
+    k.add_argument("--recorded", type=Path,
+                   help="a table's .json: its recorded CFD cases against the models on today's section table")
     k.add_argument("--out", type=Path, default=Path("tables/cfd3d/translating"))
     k.add_argument("--vehicle", default="samarai")
     r = sub.add_parser("record", help="write result.json of cases whose solve was stopped before its end")
@@ -441,7 +483,7 @@ def main(argv=None) -> int:
                 print(f"alpha {alpha:+.1f} deg: CL {res['CL']:.4f} after {res['iterations_run']} iterations "
                       f"(spread {res['lift_spread']:.2%})")
         elif a.cmd == "collect":
-            paths = collect(a.mesh, a.work, a.out, a.vehicle)
+            paths = collect(a.mesh, a.work, a.out, a.vehicle, recorded=a.recorded)
             print("\n".join(map(str, paths)))
         else:
             v = load_vehicle(a.vehicle)
