@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -634,10 +635,18 @@ def test_ctrl_c_during_fly_saves_the_flight_so_far(tmp_path):
                             stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    # Interrupt once the bar has counted more than 100 steps: the bar is drawn before the loop
+    # runs (and before numba has compiled it on a cold cache), so a fixed sleep after its first
+    # character can land before any step on a loaded machine.
+    first = ""
     try:
-        first = proc.stderr.read(1)             # the progress bar starts once the flight runs
-        assert first, "fly printed nothing"
-        time.sleep(1.0)
+        while True:
+            ch = proc.stderr.read(1)
+            assert ch, "fly ended before it had flown 100 steps: " + first[-2000:]
+            first += ch
+            counts = re.findall(r"\|\s*(\d+)/\d+", first[-400:])
+            if counts and int(counts[-1]) > 100:
+                break
         proc.send_signal(signal.SIGINT)
         _, rest = proc.communicate(timeout=300)
     finally:
