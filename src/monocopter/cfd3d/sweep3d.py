@@ -170,10 +170,8 @@ def run_one(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int | Non
                    "moment_w_Nm": a.moment_w.tolist(), "cells": facts.get("cells"), "cpu_s": facts.get("cpu_s"),
                    "iterations": int(it[-1]) if len(it) else 0}
         if a.status == "ok":
-            result = {**head, **_loads(a, spec), "method": "steady", "solver_run": "simpleFoam-MRF",
-                      "settings": asdict(steady), "t_end_s": None, "cells": facts.get("cells"),
-                      "wall_time_s": facts.get("wall_time_s"), "cpu_s": facts.get("cpu_s"), "resumed_from_s": None,
-                      "history": _thin(it, F, M, "iteration")}
+            result = _steady_result(head, a, spec, steady, it, F, M, cells=facts.get("cells"),
+                                    wall_time_s=facts.get("wall_time_s"), cpu_s=facts.get("cpu_s"))
             write_text(root / "result.json", json.dumps(result, indent=1))   # the workflow's resume trusts a whole file
             if not keep_fields:
                 _drop_fields(sdir)
@@ -239,14 +237,20 @@ def record_steady(cfg: dict, fidelity: str, case_id: str, out: Path, nprocs: int
     a = steady3d.assess(it, F, M, ran, forces3d.force_bound_of(load_vehicle(spec.vehicle), spec, facts),
                         facts.get("error"))
     a = replace(a, reason=f"{a.reason}; SIMPLE stopped by hand at iteration {ran.iterations} of {steady.iterations}")
-    result = {"case": case_id, "sweep": sweep, "fidelity": fidelity, "spec": asdict(spec),
-              "vehicle_sha256": vehicle_fingerprint(spec.vehicle), **_loads(a, spec), "method": "steady",
-              "solver_run": "simpleFoam-MRF", "settings": asdict(ran), "t_end_s": None,
-              "cells": facts.get("cells") or case3d.n_cells(sdir / "processor0" if spec.nprocs > 1 else sdir),
-              "wall_time_s": None, "cpu_s": None, "resumed_from_s": None, "stopped_by_hand": True,
-              "history": _thin(it, F, M, "iteration")}
+    head = {"case": case_id, "sweep": sweep, "fidelity": fidelity, "spec": asdict(spec),
+            "vehicle_sha256": vehicle_fingerprint(spec.vehicle)}
+    result = _steady_result(head, a, spec, ran, it, F, M,
+                            cells=facts.get("cells") or case3d.n_cells(sdir / "processor0" if spec.nprocs > 1 else sdir),
+                            wall_time_s=None, cpu_s=None, stopped_by_hand=True)
     write_text(root / "result.json", json.dumps(result, indent=1))
     return result
+
+
+def _steady_result(head: dict, a, spec, settings, it, F, M, **facts) -> dict:
+    """result.json of a SIMPLE solve (run_one's settled one, record_steady's stopped one)."""
+    return {**head, **_loads(a, spec), "method": "steady", "solver_run": "simpleFoam-MRF",
+            "settings": asdict(settings), "t_end_s": None, "resumed_from_s": None, **facts,
+            "history": _thin(it, F, M, "iteration")}
 
 
 def _same_steady(recorded: dict | None, steady) -> bool:
