@@ -165,6 +165,14 @@ def test_simple_stops_early_only_after_two_settled_checks_in_a_row():
     assert early.status == "ok" and early.force_w[2] == pytest.approx(0.3, rel=s.drift_tol)
     # one passing check is not enough: the creep that starts after it is caught by the next
     assert first_stop(creeping) is None
+    # settled, with window means that wander by 0.05-0.07 % about the level (fam3 at 5 deg): stops;
+    # the same wander on the creep: still caught
+    wobble = 0.3 * 0.0007 * np.sin(2 * np.pi * k / 700.0)
+    assert first_stop(settling + wobble) is not None
+    assert first_stop(creeping + wobble) is None
+    span = 400
+    assert steady3d._remaining_change(*_history(np.repeat([0.32164, 0.32149, 0.32173], span))[:2], span) == \
+        pytest.approx(0.00024 / 0.32173)
     with pytest.raises(InputError, match="steady.check_every"):
         steady3d.SteadySettings(iterations=500, window=100, average_windows=2, check_every=50).check()
 

@@ -112,15 +112,21 @@ class SteadySettings:
 
 def _remaining_change(it: np.ndarray, F: np.ndarray, span: int) -> float:
     """|F|'s change still to come, relative, extrapolated geometrically from the means of the
-    last three spans of `span` iterations (inf where the changes do not shrink)."""
+    last three spans of `span` iterations: inf where a monotone change does not shrink (a
+    creep); where the two changes have opposite signs the means wander about a level, by no
+    more than the larger change (fam3 at 600 RPM, 5 deg: spans 0.32164, 0.32149, 0.32173 N
+    after 2,750 iterations, which the geometric rule alone, with its ratio 1.6, called inf)."""
     mag = np.linalg.norm(F, axis=1)
     end = it[-1]
     m = [mag[(it > end - (k + 1) * span) & (it <= end - k * span)].mean() for k in (2, 1, 0)]
     d1, d2 = m[1] - m[0], m[2] - m[1]
+    scale = max(abs(m[2]), 1e-30)
+    if d1 * d2 < 0.0:
+        return max(abs(d1), abs(d2)) / scale
     if d1 == 0.0:
         return 0.0 if d2 == 0.0 else math.inf
     rho = abs(d2 / d1)
-    return math.inf if rho >= 1.0 else abs(d2) * rho / (1.0 - rho) / max(abs(m[2]), 1e-30)
+    return math.inf if rho >= 1.0 else abs(d2) * rho / (1.0 - rho) / scale
 
 
 def settled_early(it: np.ndarray, F: np.ndarray, M: np.ndarray, settings: SteadySettings, bound: float,
