@@ -310,3 +310,47 @@ def test_cross_validation_in_parallel_gives_the_serial_answer(synthetic_table, v
     assert list(serial) == list(parallel) and len(serial) == 4 + 2
     assert sum("skipped" in v for v in serial.values()) == 2          # two-state sweeps: too few to train
     assert json.dumps(serial, sort_keys=True, default=str) == json.dumps(parallel, sort_keys=True, default=str)
+
+
+def test_held_out_goal_is_judged_on_the_load_itself():
+    """10 % of the load's own CFD value, else its stated uncertainty; the errors the report prints
+    are relative to |F| or |M|, so a torque error of 3 % of |M| (Mz a third of |M|) is 9 % of Mz."""
+    from monocopter.calibrate.crossval import goal_verdict, state_rows
+    assert goal_verdict(0.09, 1.0, float("nan")) == "met: 10 %"
+    assert goal_verdict(-0.2, 1.0, 0.25) == "met: u"
+    assert goal_verdict(0.3, -1.0, 0.25) == "miss"
+    assert goal_verdict(0.3, 1.0, float("nan")) == "miss, u unknown"
+    # one state: |M| = 3 Mz; the calibrated Mz is off by 4 % of |M| = 12 % of Mz, u_Mz 1 % of |M|
+    frame = pd.DataFrame({"case": ["s"], "sweep": ["rpm"], "status": ["ok"], "rpm": [600.0], "coning_deg": [0.0],
+                          "feather_deg": [5.0]})
+    cfd = np.array([[1.0, 0.2, -1.0, 2.8]])
+    scale = np.array([[1.02, 1.02, 3.0, 3.0]])
+    u_load = np.array([[0.25, 0.03, 0.01, np.nan]])
+    st = States(frame, np.array([[600.0, 0.0, 5.0]]), cfd, scale, np.array([0.25]), u_load)
+    cal = cfd + np.array([[0.2, 0.0, 0.12, 0.0]])
+    pred = {"before": cfd, "correction": cal, "calibrated": cal, "std": np.zeros((1, 4)), "outside": [""]}
+    (row,) = state_rows(st, pred, "loo", lambda c: "held-out")
+    assert row["Mz_calibrated_relerr"] == pytest.approx(0.04)
+    assert row["Mz_goal_err"] == pytest.approx(0.12) and row["Mz_goal_u"] == pytest.approx(0.03)
+    assert row["Mz_goal"] == "miss"
+    assert row["Fz_goal"] == "met: u" and row["Fz_goal_err"] == pytest.approx(0.2)
+    assert row["Mx_u_rel"] == "unknown" and row["Mx_goal"] == "met: 10 %"
+    from monocopter.calibrate.crossval import goal_summary
+    counts, misses = goal_summary([row])
+    assert counts == {"Fz": (1, 1), "Mz": (0, 1)}
+    assert misses == ["s (+5 deg, 600 RPM) Mz +12.0 % of the CFD value (u 3.0 %)"]
+
+
+def test_table_states_read_each_loads_uncertainty(tmp_path, vehicle):
+    """u_Fz_rel .. u_Mx_rel of the table, in LOADS order; NaN where the table has none."""
+    from monocopter.calibrate.states import LOADS
+    row = {c: "" for c in COLUMNS}
+    row.update(sweep="rpm", case="rpm-00", vehicle=vehicle.name, rpm=600.0, coning_deg=0.0, feather_deg=5.0,
+               status="ok", mesh="synthetic", solver="model", Fx_N=0.1, Fy_N=0.0, Fz_N=1.0, Mx_Nm=0.3, My_Nm=0.0,
+               Mz_Nm=-0.1)
+    df = pd.DataFrame([row])
+    assert np.isnan(table_states(df, vehicle.name).u_load).all()
+    df = df.assign(u_Fz_rel=0.2, u_Fx_rel=0.03, u_Mz_rel=0.01, u_Mx_rel=0.05)
+    st = table_states(df, vehicle.name)
+    assert st.u_load.tolist() == [[0.2, 0.03, 0.01, 0.05]] and LOADS == ("Fz", "Fx", "Mz", "Mx")
+    assert st.subset([True]).u_load.tolist() == [[0.2, 0.03, 0.01, 0.05]]

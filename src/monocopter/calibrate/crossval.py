@@ -7,6 +7,12 @@ Each split refits the correction and the GP from scratch.  Errors are relative t
 force (or moment) magnitude (states.py): 'before' the uncorrected model, 'correction' the
 fitted factors alone, 'calibrated' with the GP's mean added; 'std' is the GP's standard
 deviation, in the same units.
+
+The held-out goal (docs/calibration.md): a held-out Fz or Mz is met when the calibrated
+error is within GOAL_FRACTION of the CFD's own value of that load, or within the CFD's
+stated uncertainty of that load.  The errors above are relative to |F| or |M|, so the goal
+is judged on the load itself: for the torque, a small part of |M| here (Mx is about 3 times
+Mz), 3 % of |M| is 9 % of Mz.
 """
 from __future__ import annotations
 
@@ -14,6 +20,19 @@ import numpy as np
 
 from .correction import Correction
 from .states import LOADS, States
+
+GOAL_LOADS = ("Fz", "Mz")
+GOAL_FRACTION = 0.10
+
+
+def goal_verdict(error: float, cfd: float, u_abs: float) -> str:
+    """'met: 10 %' (|error| within GOAL_FRACTION of |cfd|), 'met: u' (within the CFD's stated
+    uncertainty u_abs, same units), 'miss', or 'miss, u unknown' where the uncertainty is not stated."""
+    if abs(error) <= GOAL_FRACTION * abs(cfd):
+        return f"met: {100 * GOAL_FRACTION:.0f} %"
+    if not np.isfinite(u_abs):
+        return "miss, u unknown"
+    return "met: u" if abs(error) <= u_abs else "miss"
 
 
 def predict(models, fitted, states: States) -> dict:
@@ -41,6 +60,13 @@ def state_rows(states: States, pred: dict, split: str, role) -> list[dict]:
                 row[f"{load}_{key}"] = float(pred[key][i, k])
                 row[f"{load}_{key}_relerr"] = float((pred[key][i, k] - states.cfd[i, k]) / s)
             row[f"{load}_std_rel"] = float(pred["std"][i, k] / s)
+            u = float(states.u_load[i, k])
+            row[f"{load}_u_rel"] = u if np.isfinite(u) else "unknown"
+            err, cfd = float(pred["calibrated"][i, k] - states.cfd[i, k]), float(states.cfd[i, k])
+            row[f"{load}_goal"] = goal_verdict(err, cfd, u * s)
+            # the same error and uncertainty as fractions of the load's own CFD value
+            row[f"{load}_goal_err"] = err / abs(cfd) if cfd else float("inf")
+            row[f"{load}_goal_u"] = u * s / abs(cfd) if cfd and np.isfinite(u) else "unknown"
         rows.append(row)
     return rows
 
@@ -107,3 +133,19 @@ def rms_table(rows: list[dict], key: str) -> dict:
     """{load: RMS relative error} of rows for key in before | correction | calibrated."""
     return {load: float(np.sqrt(np.mean([r[f"{load}_{key}_relerr"] ** 2 for r in rows]))) if rows else float("nan")
             for load in LOADS}
+
+
+def goal_summary(rows: list[dict]) -> tuple[dict, list[str]]:
+    """({load: (met, judged)}, one phrase per miss) of held-out rows for GOAL_LOADS; rows written
+    before the goal was recorded are not judged."""
+    counts, misses = {}, []
+    for load in GOAL_LOADS:
+        judged = [r for r in rows if f"{load}_goal" in r]
+        counts[load] = (sum(r[f"{load}_goal"].startswith("met") for r in judged), len(judged))
+        for r in judged:
+            if not r[f"{load}_goal"].startswith("met"):
+                u = r[f"{load}_goal_u"]
+                u = f"{100 * u:.1f} %" if isinstance(u, (int, float)) else "unknown"
+                misses.append(f"{r['case']} ({r['feather_deg']:+.0f} deg, {r['rpm']:.0f} RPM) {load} "
+                              f"{100 * r[f'{load}_goal_err']:+.1f} % of the CFD value (u {u})")
+    return counts, misses

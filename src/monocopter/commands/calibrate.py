@@ -118,6 +118,17 @@ def print_report(rec: dict) -> None:
                 continue
             block(f"held-out sweep {name[6:]} ({_parameters(s['correction'], s['std'])})", s.get("rows", []))
             summary.append((f"held-out sweep {name[6:]}", s.get("rows", [])))
+    from ..calibrate.crossval import GOAL_FRACTION, GOAL_LOADS, goal_summary
+    held = [(t, rows) for t, rows in summary if t != "train"]
+    print(f"\nheld-out goal: {' and '.join(GOAL_LOADS)} within {100 * GOAL_FRACTION:.0f} % of the CFD value, or within "
+          "the CFD's stated uncertainty of that load (errors and u as % of the load's own CFD value)")
+    for title, rows in held:
+        counts, misses = goal_summary(rows)
+        if not any(n for _, n in counts.values()):
+            print(f"  {title:<34} not recorded (a record made before the goal was judged)")
+            continue
+        print(f"  {title:<34} " + ", ".join(f"{l} met {m}/{n}" for l, (m, n) in counts.items())
+              + (": misses " + "; ".join(misses) if misses else ""))
     print("\nRMS error / |CFD load| [%]          before -> correction -> calibrated")
     for title, rows in summary:
         if not rows:
