@@ -406,7 +406,7 @@ def calibration_section(path: Path) -> list:
         tb, tc, tg = (rms_table(rows, k) for k in ("before", "correction", "calibrated"))
         summary.append([title, str(len(rows))] + [f"{100 * tb[l]:.0f} / {100 * tc[l]:.0f} / {100 * tg[l]:.0f}"
                                                  for l in LOADS])
-    from .calibrate.crossval import GOAL_FRACTION, GOAL_LOADS, goal_summary
+    from .calibrate.crossval import GOAL_LOADS, GOAL_TEXT, goal_summary
     goal = []
     for title, rows in groups[1:]:
         counts, misses = goal_summary(rows)
@@ -414,9 +414,7 @@ def calibration_section(path: Path) -> list:
             goal.append([title] + [f"{m} / {n}" for m, n in counts.values()] + ["; ".join(misses) or "none"])
     if goal:
         blocks.append(Table(["held-out states"] + [f"{l} met" for l in GOAL_LOADS] + ["misses"], goal,
-                            caption=f"The held-out goal: {' and '.join(GOAL_LOADS)} within {100 * GOAL_FRACTION:.0f} % "
-                                    "of the CFD value, or within the CFD's stated uncertainty of that load (errors "
-                                    "and u as % of the load's own CFD value)."))
+                            caption=f"The held-out goal: {GOAL_TEXT}."))
     blocks.append(Table(["states", "n"] + [f"{l} [%]" for l in LOADS], summary,
                         caption="RMS error / |CFD load|: before / correction only / calibrated (correction + GP mean). "
                                 "Trained-on states are fitted by construction; the held-out rows are the ones that count."))

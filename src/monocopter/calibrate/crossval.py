@@ -23,6 +23,8 @@ from .states import LOADS, States
 
 GOAL_LOADS = ("Fz", "Mz")
 GOAL_FRACTION = 0.10
+GOAL_TEXT = (f"{' and '.join(GOAL_LOADS)} within {100 * GOAL_FRACTION:.0f} % of the CFD value, or within the CFD's "
+             "stated uncertainty of that load (errors and u as % of the load's own CFD value)")
 
 
 def goal_verdict(error: float, cfd: float, u_abs: float) -> str:

@@ -250,8 +250,7 @@ def record_case(root: Path) -> dict:
                         (case_dir / "log.solver").read_text())
     mesh_wall = root / "mesh_wall_s.json"
     last = F[-spec.average_iterations:]
-    hc = HoverCondition(**facts["hover"])
-    q = 0.5 * load_vehicle(spec.vehicle).air.density * hc.speed ** 2 * hc.area
+    q = dynamic_pressure_area(load_vehicle(spec.vehicle), HoverCondition(**facts["hover"]))
     result = {**facts, "vehicle_sha256": vehicle_fingerprint(spec.vehicle), "iterations_run": int(it[-1]),
               "stopped_early": int(it[-1]) < spec.iterations,
               "lift_N": float(last[:, 2].mean()), "drag_N": float(last[:, 0].mean()), "side_N": float(last[:, 1].mean()),
@@ -265,6 +264,11 @@ def record_case(root: Path) -> dict:
               "lift_history_N": F[:: max(1, len(F) // 200), 2].tolist()}
     write_text(root / "result.json", json.dumps(result, indent=1))
     return result
+
+
+def dynamic_pressure_area(v, hc: HoverCondition) -> float:
+    """[N] 1/2 rho V^2 S of the translating wing (vehicle v): the lift and drag coefficients' reference."""
+    return 0.5 * v.air.density * hc.speed ** 2 * hc.area
 
 
 def case_id(spec: TranslatingSpec) -> str:
@@ -294,7 +298,7 @@ def model_lift(v, alpha: float, n_elements: int = 16) -> dict:
     els = straight_wing_elements(span_edges(float(wing.y[0]), float(wing.y[-1]), n_elements),
                                  lambda y: np.interp(y, wing.y, wing.chord), lambda y: np.interp(y, wing.y, wing.twist),
                                  section=name)
-    q = 0.5 * v.air.density * hc.speed ** 2 * hc.area
+    q = dynamic_pressure_area(v, hc)
     v_b = np.array([-hc.speed, 0.0, 0.0])        # the wing flies leading edge (-x) first
     out = {}
     m = AeroModel(els, {name: table}, inflow="none", air=v.air)
@@ -371,8 +375,7 @@ def results_from_table(provenance: Path, mesh: str, vehicle: str = "samarai") ->
     if prov["vehicle_sha256"] != vehicle_fingerprint(vehicle):
         raise MonocopterError(f"translating collect: {provenance} was run on another definition of vehicle "
                               f"{vehicle!r} (vehicle_sha256 differs); re-run its cases")
-    hc = HoverCondition(**prov["hover"])
-    q = 0.5 * load_vehicle(vehicle).air.density * hc.speed ** 2 * hc.area
+    q = dynamic_pressure_area(load_vehicle(vehicle), HoverCondition(**prov["hover"]))
     out = []
     for case in prov["cases"]:
         if case["spec"]["mesh"] != mesh:

@@ -118,10 +118,9 @@ def print_report(rec: dict) -> None:
                 continue
             block(f"held-out sweep {name[6:]} ({_parameters(s['correction'], s['std'])})", s.get("rows", []))
             summary.append((f"held-out sweep {name[6:]}", s.get("rows", [])))
-    from ..calibrate.crossval import GOAL_FRACTION, GOAL_LOADS, goal_summary
+    from ..calibrate.crossval import GOAL_TEXT, goal_summary
     held = [(t, rows) for t, rows in summary if t != "train"]
-    print(f"\nheld-out goal: {' and '.join(GOAL_LOADS)} within {100 * GOAL_FRACTION:.0f} % of the CFD value, or within "
-          "the CFD's stated uncertainty of that load (errors and u as % of the load's own CFD value)")
+    print(f"\nheld-out goal: {GOAL_TEXT}")
     for title, rows in held:
         counts, misses = goal_summary(rows)
         if not any(n for _, n in counts.values()):
