@@ -144,3 +144,124 @@ def test_a_recorded_table_is_re_referenced_with_its_cfd_kept(tmp_path):
     with pytest.raises(MonocopterError, match="--work"):
         tr.collect("fam1", work, tmp_path / "c", recorded=js1)
     assert not (tmp_path / "c").exists()
+
+
+def test_the_infinite_wing_is_the_sections_slab_on_the_levels_cells(tmp_path):
+    """planform infinite: the 75 %-span section at alpha, straight through a slab one background
+    cell wide (slip sides, so symmetry planes), the wake box only, the mesh's seed point in the slab
+    and outside the wing, the coefficients referred to chord x slab width."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    v = load_vehicle("samarai")
+    hc = tr.hover_condition(v)
+    lev = mesh3d.LEVELS["fam2"]
+    spec = tr.TranslatingSpec(alpha_deg=4.0, mesh="fam2", planform="infinite")
+    facts = tr.build_case(spec, tmp_path / "c")
+    case = tmp_path / "c"
+    y0, y1 = tr.slab_y(hc.span, lev)
+    cell = 2 * mesh3d.Domain.for_span(hc.span).core_half / lev.n_core
+    assert y1 - y0 == pytest.approx(cell, rel=1e-12) and 0.5 * (y0 + y1) == pytest.approx(0.5 * hc.span)
+    assert facts["box_cells"][1] == 1 and facts["reference_area_m2"] == pytest.approx(hc.chord * cell, rel=1e-12)
+    bm = ParsedParameterFile(str(case / "system" / "blockMeshDict"))
+    ys = sorted({float(p[1]) for p in bm["vertices"]})
+    assert ys == pytest.approx([y0, y1], rel=1e-7)
+    # one constant section, chord of the 75 % station, at alpha, reaching past both sides
+    pts = _stl_points(case / "constant" / "triSurface" / "wing.stl")
+    assert pts[:, 1].min() < y0 - 0.5 * cell and pts[:, 1].max() > y1 + 0.5 * cell
+    for y in np.unique(np.round(pts[:, 1], 12)):
+        st = pts[np.abs(pts[:, 1] - y) < 1e-9]
+        le, te = st[np.argmin(st[:, 0])], st[np.argmax(st[:, 0])]
+        assert math.degrees(math.atan2(le[2] - te[2], te[0] - le[0])) == pytest.approx(4.0, abs=1e-6)
+        assert np.hypot(*(te - le)[[0, 2]]) == pytest.approx(hc.chord, rel=1e-6)
+    snappy = ParsedParameterFile(str(case / "system" / "snappyHexMeshDict"))
+    assert set(snappy["castellatedMeshControls"]["refinementRegions"]) == {"wake"}
+    loc = [float(x) for x in snappy["castellatedMeshControls"]["locationInMesh"]]
+    assert y0 < loc[1] < y1 and loc[0] > pts[:, 0].max()
+    assert tr.case_id(spec).endswith("-infinite") and tr.case_id(spec) != tr.case_id(tr.TranslatingSpec(alpha_deg=4.0, mesh="fam2"))
+
+
+def test_a_level_variant_carries_its_wing_level_and_layers(tmp_path):
+    spec = tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1", planform="infinite", wing_level=7, n_layers=8)
+    lev = spec.level()
+    assert lev.name == "fam1-w7-l8" and lev.wing_level == (7, 7) and lev.n_layers == 8
+    assert lev.n_core == mesh3d.LEVELS["fam1"].n_core and tr.TranslatingSpec(mesh="fam1").level() is mesh3d.LEVELS["fam1"]
+    facts = tr.build_case(spec, tmp_path / "c")
+    assert facts["mesh_level"]["name"] == "fam1-w7-l8"
+    snappy = (tmp_path / "c" / "system" / "snappyHexMeshDict").read_text()
+    assert "wing { level (7 7); patchInfo { type wall; } }" in snappy and "wing { nSurfaceLayers 8; }" in snappy
+    assert "fam1-w7-l8" in tr.case_id(spec)
+
+
+@pytest.mark.parametrize("field, kw", [("planform", {"planform": "half"}), ("wing_level", {"wing_level": 12}),
+                                       ("n_layers", {"n_layers": -1})])
+def test_spec_names_the_bad_field(field, kw):
+    with pytest.raises(InputError, match=field):
+        tr.TranslatingSpec(**kw).check()
+
+
+def test_the_infinite_wing_ladder_table(tmp_path):
+    """infinite_wing.collect: per case the wall cell (background cell / 2^level), the 2-D table's and
+    the thin airfoil's section lift at the case's angle, the CFD against the table; finite-wing
+    cases under the same folder are left out."""
+    import csv
+    import dataclasses
+    import json
+    from monocopter.cfd3d import infinite_wing as iw
+    v = load_vehicle("samarai")
+    hc = tr.hover_condition(v)
+    work = tmp_path / "work"
+    for spec, cl in ((tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1", planform="infinite"), 0.52),
+                     (tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1", planform="infinite", wing_level=6), 0.36),
+                     (tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1"), 0.28)):
+        res = _fake_result(0.0, 1.0)
+        area = tr.reference_area(spec, hc)
+        q = tr.dynamic_pressure_area(v, hc, area)
+        res.update(spec=dataclasses.asdict(spec), mesh_level=dataclasses.asdict(spec.level()), reference_area_m2=area,
+                   lift_N=cl * q, CL=cl, layers={"patches": {"wing": {"layers": 2.9, "thickness_m": 2e-3}}})
+        d = work / tr.case_id(spec)
+        d.mkdir(parents=True)
+        (d / "result.json").write_text(json.dumps(res))
+    csv_path, json_path, png = iw.collect(work, tmp_path / "out")
+    rows = list(csv.DictReader(csv_path.open()))
+    assert [r["level"] for r in rows] == ["fam1", "fam1-w6"] and png.stat().st_size > 0
+    cell = 2 * mesh3d.Domain.for_span(hc.span).core_half / 8
+    assert float(rows[0]["wall_cell_m"]) == pytest.approx(cell / 32, rel=1e-5)
+    assert float(rows[1]["wall_cell_m"]) == pytest.approx(cell / 64, rel=1e-5)
+    table = tr._section(v)[1]
+    cl_table = float(table.coefficients([0.0], 0.0, hc.reynolds)[0][0])
+    assert float(rows[0]["cl_2d_table"]) == pytest.approx(cl_table, rel=1e-5)
+    assert float(rows[0]["cfd_vs_table"]) == pytest.approx(0.52 / cl_table - 1, rel=1e-4)
+    assert float(rows[0]["cl_thin"]) == pytest.approx(-2 * math.pi * tr.thin_airfoil_zero_lift("naca4406"), rel=1e-5)
+    assert len(json.loads(json_path.read_text())["cases"]) == 2
+
+
+@pytest.mark.parametrize("alpha", [0.0, 8.0])
+def test_a_band_and_a_near_wake_box_of_the_wings_cells(tmp_path, alpha):
+    """--band / --near-wake: cells of the wing level within band_chords chords of the wing (and one
+    level coarser to three times that), and a box of them from just ahead of the trailing edge of
+    the pitched section to near_wake_chords chords behind it, covering the wing's span."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    v = load_vehicle("samarai")
+    hc = tr.hover_condition(v)
+    spec = tr.TranslatingSpec(alpha_deg=alpha, mesh="fam1", wing_level=6, band_chords=0.1, near_wake_chords=1.0)
+    assert spec.level().name == "fam1-w6-b0.1-n1" and spec.level().band_chords == 0.1
+    tr.build_case(spec, tmp_path / "c")
+    snappy = ParsedParameterFile(str(tmp_path / "c" / "system" / "snappyHexMeshDict"))
+    regions = snappy["castellatedMeshControls"]["refinementRegions"]
+    assert regions["wing"]["mode"] == "distance"
+    (d1, l1), (d2, l2) = [[float(x) for x in pair] for pair in regions["wing"]["levels"]]
+    assert (d1, l1, l2) == (pytest.approx(0.1 * hc.chord, rel=1e-5), 6, 5) and d2 == pytest.approx(3 * d1, rel=1e-5)
+    assert regions["nearWake"]["mode"] == "inside" and float(regions["nearWake"]["levels"][0][1]) == 6
+    box = snappy["geometry"]["nearWake"]
+    lo, hi = np.array([float(x) for x in box["min"]]), np.array([float(x) for x in box["max"]])
+    pts = _stl_points(tmp_path / "c" / "constant" / "triSurface" / "wing.stl")
+    te = pts[np.argmax(pts[:, 0])]                          # the trailing edge, pitched to alpha
+    assert np.all(lo < te) and np.all(te < hi)
+    assert hi[0] - te[0] == pytest.approx(hc.chord, rel=0.05)
+    assert lo[1] < pts[:, 1].min() and hi[1] > pts[:, 1].max()
+
+
+def test_a_band_about_an_unknown_surface_is_refused():
+    with pytest.raises(ValueError, match="not a surface"):
+        mesh3d.snappy_dict(mesh3d.LEVELS["fam1"], {"wing": "wing.stl"}, [], (0, 0, 0), bands={"disc": [(0.01, 5)]})
+    with pytest.raises(InputError, match="band_chords"):
+        tr.TranslatingSpec(band_chords=5.0).check()

@@ -37,6 +37,13 @@ class MeshLevel:
     wake_level: int      # refinement in the cylinder swept by the vehicle and its near wake
     wing_mode: str = "plate"   # plate (zero-thickness baffle) | solid (closed wing with thickness)
     n_layers: int = 0          # wall-layer cells on the wing and disc (0: none)
+    # A band of the wing's own cell size about the wing, band_chords chords thick (and one level
+    # coarser out to three times that), and a box of them behind the trailing edge near_wake_chords
+    # long: snappyHexMesh otherwise keeps only about two cells per level about a surface, and the
+    # boundary layer's edge, the trailing-edge shear layer and the near wake fall in coarser cells
+    # (docs/cfd3d.md, the infinite wing).  0: none.  Applied by the translating wing (translating.py).
+    band_chords: float = 0.0
+    near_wake_chords: float = 0.0
 
     @property
     def counts(self) -> tuple[int, int, int, int]:
@@ -188,9 +195,10 @@ def rotor_regions(lev: MeshLevel, swept_radius: float, span: float) -> list[tupl
 
 
 def snappy_dict(lev: MeshLevel, surfaces: dict[str, str], regions: list[tuple[str, str, int]],
-                location: tuple[float, float, float]) -> str:
+                location: tuple[float, float, float], bands: dict[str, list[tuple[float, int]]] | None = None) -> str:
     """snappyHexMeshDict text.  surfaces: {patch name: STL file name in constant/triSurface};
-    regions: [(name, geometry entry, level)] refined inside.
+    regions: [(name, geometry entry, level)] refined inside; bands: {surface name: [(distance [m],
+    level), ...]} refined by distance from that surface (nearest first).
 
     With wing_mode plate the wing (an open camber surface) becomes a two-sided
     baffle (patches wing and wing_slave); with solid it is a closed surface like
@@ -208,6 +216,11 @@ def snappy_dict(lev: MeshLevel, surfaces: dict[str, str], regions: list[tuple[st
             ref.append(f"        {name} {{ level ({lo} {hi}); patchInfo {{ type wall; }} }}")
     geo += [f"    {name} {{ {entry} }}" for name, entry, _ in regions]
     region_text = "\n".join(f"        {name} {{ mode inside; levels ((1e15 {level})); }}" for name, _, level in regions)
+    for name, levels in (bands or {}).items():
+        if name not in surfaces:
+            raise ValueError(f"distance band about '{name}': not a surface of the mesh ({', '.join(surfaces)})")
+        pairs = " ".join(f"({d:.6g} {int(k)})" for d, k in levels)
+        region_text = f"        {name} {{ mode distance; levels ({pairs}); }}\n" + region_text
     x, y, z = location
     layers = " ".join(f"{name} {{ nSurfaceLayers {lev.n_layers}; }}" for name in surfaces) if lev.n_layers else ""
     return f"""FoamFile {{ version 2.0; format ascii; class dictionary; object snappyHexMeshDict; }}

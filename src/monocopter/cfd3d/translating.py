@@ -55,6 +55,7 @@ TEMPLATE = "wing3d"
 # box around the wing, in spans: x from -UPSTREAM to DOWNSTREAM, y and z HALF_WIDTH either
 # side of mid-span; whole numbers of the family's background cell (2.5 spans / n_core)
 UPSTREAM, DOWNSTREAM, HALF_WIDTH = 2.5, 6.25, 3.125
+PLANFORMS = ("finite", "infinite")
 WAKE_SPANS = 20.0       # free wake kept this many spans behind the wing (max_age = WAKE_SPANS b / V)
 STEP_SPANS = 0.125      # free-wake time step: the wing moves this many spans per step
 
@@ -67,8 +68,37 @@ class TranslatingSpec:
     iterations: int = 800        # SIMPLE iterations
     average_iterations: int = 200  # loads averaged over the last ones
     nprocs: int = 1
+    # "finite": the vehicle's wing with its free ends; "infinite": its 75 %-span section
+    # extruded through a slab one background cell wide with slip sides (a 2-D wing on the
+    # 3-D mesh spec: the mesh's own section lift, without tips or downwash)
+    planform: str = "finite"
+    # diagnostic variants of the level: its wing surface refinement level and wall layers
+    # (None: the level's own); the case and its result carry the level they made
+    wing_level: int | None = None
+    n_layers: int | None = None
+    band_chords: float | None = None          # MeshLevel.band_chords, near_wake_chords
+    near_wake_chords: float | None = None
+
+    def level(self) -> mesh3d.MeshLevel:
+        """The mesh level of the case: self.mesh with the wing_level and n_layers overrides."""
+        lev = mesh3d.LEVELS[self.mesh]
+        change = {}
+        if self.wing_level is not None:
+            change["wing_level"] = (int(self.wing_level),) * 2
+        if self.n_layers is not None:
+            change["n_layers"] = int(self.n_layers)
+        for key in ("band_chords", "near_wake_chords"):
+            if getattr(self, key) is not None:
+                change[key] = float(getattr(self, key))
+        if not change:
+            return lev
+        tags = (("w", self.wing_level), ("l", self.n_layers), ("b", self.band_chords), ("n", self.near_wake_chords))
+        name = lev.name + "".join(f"-{k}{v:g}" for k, v in tags if v is not None)
+        return dataclasses.replace(lev, name=name, **change)
 
     def check(self, source: str = "translating case") -> None:
+        if self.planform not in PLANFORMS:
+            raise InputError(source, "planform", f"'{self.planform}'", ", ".join(PLANFORMS))
         if not -20.0 <= self.alpha_deg <= 20.0:
             raise InputError(source, "alpha_deg", f"value {self.alpha_deg:g}", "-20 to 20 deg")
         if self.mesh not in mesh3d.LEVELS or mesh3d.LEVELS[self.mesh].wing_mode != "solid":
@@ -79,6 +109,14 @@ class TranslatingSpec:
                              "10-100000, 1 <= average_iterations < iterations")
         if not 1 <= int(self.nprocs) <= 64:
             raise InputError(source, "nprocs", f"value {self.nprocs}", "1-64")
+        if self.wing_level is not None and not 3 <= int(self.wing_level) <= 9:
+            raise InputError(source, "wing_level", f"value {self.wing_level}", "3-9 (snappy surface refinement level)")
+        if self.n_layers is not None and not 0 <= int(self.n_layers) <= 20:
+            raise InputError(source, "n_layers", f"value {self.n_layers}", "0-20")
+        for key in ("band_chords", "near_wake_chords"):
+            x = getattr(self, key)
+            if x is not None and not 0.0 <= float(x) <= 3.0:
+                raise InputError(source, key, f"value {x}", "0-3 chords")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -115,10 +153,26 @@ def pitched_wing(v, alpha: float):
     return dataclasses.replace(w, twist=np.asarray(w.twist, float) - t75 + alpha)
 
 
-def box_counts(lev: mesh3d.MeshLevel) -> tuple[int, int, int]:
-    """Background cells (x, y, z) of the box: the level's core cell, 2.5 spans / n_core."""
+def core_cell(span: float, lev: mesh3d.MeshLevel) -> float:
+    """[m] the level's background cell: 2.5 spans / n_core."""
+    return 2.5 * span / lev.n_core
+
+
+def slab_y(span: float, lev: mesh3d.MeshLevel) -> tuple[float, float]:
+    """[m] y bounds of the infinite wing's slab: one background cell about mid-span (clear of
+    the tip tubes, inside the wake box)."""
+    w = core_cell(span, lev)
+    return 0.5 * span - 0.5 * w, 0.5 * span + 0.5 * w
+
+
+def box_counts(lev: mesh3d.MeshLevel, planform: str = "finite") -> tuple[int, int, int]:
+    """Background cells (x, y, z) of the box: the level's core cell, 2.5 spans / n_core (the
+    infinite wing's slab is one cell wide)."""
     out = []
     for length in (UPSTREAM + DOWNSTREAM, 2 * HALF_WIDTH, 2 * HALF_WIDTH):
+        if planform == "infinite" and len(out) == 1:
+            out.append(1)
+            continue
         n = length / 2.5 * lev.n_core
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"mesh level {lev.name}: {length:g} spans is {n:g} background cells, not a whole number")
@@ -126,12 +180,15 @@ def box_counts(lev: mesh3d.MeshLevel) -> tuple[int, int, int]:
     return tuple(out)
 
 
-def block_mesh_dict(span: float, lev: mesh3d.MeshLevel) -> str:
-    """blockMeshDict of the box: uniform cells, patches inlet (x min), outlet (x max), sides."""
+def block_mesh_dict(span: float, lev: mesh3d.MeshLevel, planform: str = "finite") -> str:
+    """blockMeshDict of the box: uniform cells, patches inlet (x min), outlet (x max), sides
+    (slip; for the infinite wing the slab's y faces too, which makes them symmetry planes)."""
     x0, x1 = -UPSTREAM * span, DOWNSTREAM * span
     y0, y1 = (0.5 - HALF_WIDTH) * span, (0.5 + HALF_WIDTH) * span
+    if planform == "infinite":
+        y0, y1 = slab_y(span, lev)
     z0, z1 = -HALF_WIDTH * span, HALF_WIDTH * span
-    nx, ny, nz = box_counts(lev)
+    nx, ny, nz = box_counts(lev, planform)
     v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0), (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
     vtxt = "\n".join(f"    ({x:.8g} {y:.8g} {z:.8g})" for x, y, z in v)
     return f"""FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
@@ -151,16 +208,64 @@ boundary
 """
 
 
-def wing_regions(lev: mesh3d.MeshLevel, span: float, chord: float) -> list[tuple[str, str, int]]:
+def wing_regions(lev: mesh3d.MeshLevel, span: float, chord: float,
+                 planform: str = "finite") -> list[tuple[str, str, int]]:
     """Refinement regions: the near wake (a box from ahead of the wing to 1.5 spans behind) at the
     level's wake level and a tube of radius 0.12 span (as around the rotating tip path) along
-    each end's trailing vortex at its tip level."""
+    each end's trailing vortex at its tip level (the infinite wing has no ends: the box only)."""
     b = span
     wake = (f"type searchableBox; min ({-0.2 * b:.6g} {-0.15 * b:.6g} {-0.25 * b:.6g}); "
             f"max ({1.5 * b:.6g} {1.15 * b:.6g} {0.25 * b:.6g});")
     tube = lambda y: (f"type searchableCylinder; point1 ({-0.5 * chord:.6g} {y:.6g} 0); "  # noqa: E731
                       f"point2 ({1.5 * b:.6g} {y:.6g} 0); radius {0.12 * b:.6g};")
-    return [("wake", wake, lev.wake_level), ("rootTip", tube(0.0), lev.tip_level), ("tip", tube(b), lev.tip_level)]
+    out = [("wake", wake, lev.wake_level)]
+    if planform == "finite":
+        out += [("rootTip", tube(0.0), lev.tip_level), ("tip", tube(b), lev.tip_level)]
+    return out
+
+
+def near_wake_box(lev: mesh3d.MeshLevel, wing, chord: float, y_range: tuple[float, float]) -> list:
+    """The box of the wing's cells behind its trailing edge (every station's, pitched by its
+    twist about its quarter chord): from just ahead of it to MeshLevel.near_wake_chords chords
+    (of `chord`) behind, 0.15 chord above and below, over y_range; [] when the level has none."""
+    if lev.near_wake_chords <= 0:
+        return []
+    tw, c = np.asarray(wing.twist, float), np.asarray(wing.chord, float)
+    x_te = np.asarray(wing.x_quarter_chord, float) + 0.75 * c * np.cos(tw)
+    z_te = np.asarray(wing.z_quarter_chord, float) - 0.75 * c * np.sin(tw)
+    pad = 0.05 * chord
+    box = (f"type searchableBox; min ({x_te.min() - pad:.6g} {y_range[0] - pad:.6g} {z_te.min() - 0.15 * chord:.6g}); "
+           f"max ({x_te.max() + lev.near_wake_chords * chord:.6g} {y_range[1] + pad:.6g} {z_te.max() + 0.15 * chord:.6g});")
+    return [("nearWake", box, lev.wing_level[1])]
+
+
+def wing_bands(lev: mesh3d.MeshLevel, chord: float) -> dict:
+    """snappy_dict's distance bands about the wing (MeshLevel.band_chords), {} when none."""
+    if lev.band_chords <= 0:
+        return {}
+    top = lev.wing_level[1]
+    return {"wing": [(lev.band_chords * chord, top), (3 * lev.band_chords * chord, top - 1)]}
+
+
+def infinite_wing(v, alpha: float, span: float, lev: mesh3d.MeshLevel):
+    """The 75 %-span section at alpha [rad], extruded straight along y one slab width beyond
+    each side of the slab (the sides cut it; its closed ends lie outside the mesh)."""
+    w, hc = v.wing, hover_condition(v)
+    y0, y1 = slab_y(span, lev)
+    pad = y1 - y0
+    two = lambda x: np.array([x, x], float)  # noqa: E731
+    return dataclasses.replace(w, y=np.array([y0 - pad, y1 + pad]), chord=two(hc.chord), twist=two(alpha),
+                               section=(w.section[int(np.searchsorted(w.y, hc.y_station))],) * 2,
+                               x_quarter_chord=two(np.interp(hc.y_station, w.y, w.x_quarter_chord)),
+                               z_quarter_chord=two(0.0), flap=None)
+
+
+def reference_area(spec: "TranslatingSpec", hc: HoverCondition) -> float:
+    """[m^2] the lift coefficient's reference: the planform, or the slab's chord x width."""
+    if spec.planform == "infinite":
+        y0, y1 = slab_y(hc.span, spec.level())
+        return hc.chord * (y1 - y0)
+    return hc.area
 
 
 def _fill(text: str, values: dict) -> str:
@@ -173,25 +278,29 @@ def build_case(spec: TranslatingSpec, case_dir: Path) -> dict:
     spec.check()
     v = load_vehicle(spec.vehicle)
     hc = hover_condition(v)
-    lev = mesh3d.LEVELS[spec.mesh]
+    lev = spec.level()
     from .case3d import case_from_template
     case_dir = Path(case_dir)
     tri_dir = case_from_template(TEMPLATE, case_dir)
-    wing = pitched_wing(v, math.radians(spec.alpha_deg))
+    b, alpha = hc.span, math.radians(spec.alpha_deg)
+    wing = pitched_wing(v, alpha) if spec.planform == "finite" else infinite_wing(v, alpha, b, lev)
     tris = geometry.wing_triangles(wing)
     geometry.write_stl(tri_dir / "wing.stl", "wing", tris)
-    (case_dir / "system" / "blockMeshDict").write_text(block_mesh_dict(hc.span, lev))
-    b = hc.span
-    loc = (0.913 * DOWNSTREAM * b, 0.5 * b + 0.517 * HALF_WIDTH * b, 0.377 * HALF_WIDTH * b)
+    (case_dir / "system" / "blockMeshDict").write_text(block_mesh_dict(b, lev, spec.planform))
+    y_loc = 0.5 * b + 0.517 * HALF_WIDTH * b if spec.planform == "finite" else float(np.dot((0.283, 0.717), slab_y(b, lev)))
+    loc = (0.913 * DOWNSTREAM * b, y_loc, 0.377 * HALF_WIDTH * b)
+    y_range = (float(wing.y[0]), float(wing.y[-1])) if spec.planform == "finite" else slab_y(b, lev)
+    regions = wing_regions(lev, b, float(np.max(wing.chord)), spec.planform) + near_wake_box(lev, wing, hc.chord, y_range)
     (case_dir / "system" / "snappyHexMeshDict").write_text(
-        mesh3d.snappy_dict(lev, {"wing": "wing.stl"}, wing_regions(lev, b, float(np.max(wing.chord))), loc))
+        mesh3d.snappy_dict(lev, {"wing": "wing.stl"}, regions, loc, bands=wing_bands(lev, hc.chord)))
     values = {"ITERATIONS": int(spec.iterations), "RHO": v.air.density, "NU": v.air.kinematic_viscosity,
               "SPEED": f"{hc.speed:.10g}", "NPROCS": int(spec.nprocs)}
     for rel in ("system/controlDict", "system/decomposeParDict", "constant/transportProperties", "0/U"):
         p = case_dir / rel
         p.write_text(_fill(p.read_text(), values))
     facts = {"spec": dataclasses.asdict(spec), "hover": dataclasses.asdict(hc), "mesh_level": dataclasses.asdict(lev),
-             "box_cells": list(box_counts(lev)), "wing_triangles": int(len(tris)),
+             "box_cells": list(box_counts(lev, spec.planform)), "wing_triangles": int(len(tris)),
+             "reference_area_m2": reference_area(spec, hc),
              "wing_twist_deg": np.degrees(wing.twist).tolist()}
     (case_dir / "translating.json").write_text(json.dumps(facts, indent=1))
     return facts
@@ -250,7 +359,7 @@ def record_case(root: Path) -> dict:
                         (case_dir / "log.solver").read_text())
     mesh_wall = root / "mesh_wall_s.json"
     last = F[-spec.average_iterations:]
-    q = dynamic_pressure_area(load_vehicle(spec.vehicle), HoverCondition(**facts["hover"]))
+    q = dynamic_pressure_area(load_vehicle(spec.vehicle), HoverCondition(**facts["hover"]), facts.get("reference_area_m2"))
     result = {**facts, "vehicle_sha256": vehicle_fingerprint(spec.vehicle), "iterations_run": int(it[-1]),
               "stopped_early": int(it[-1]) < spec.iterations,
               "lift_N": float(last[:, 2].mean()), "drag_N": float(last[:, 0].mean()), "side_N": float(last[:, 1].mean()),
@@ -266,13 +375,15 @@ def record_case(root: Path) -> dict:
     return result
 
 
-def dynamic_pressure_area(v, hc: HoverCondition) -> float:
-    """[N] 1/2 rho V^2 S of the translating wing (vehicle v): the lift and drag coefficients' reference."""
-    return 0.5 * v.air.density * hc.speed ** 2 * hc.area
+def dynamic_pressure_area(v, hc: HoverCondition, area: float | None = None) -> float:
+    """[N] 1/2 rho V^2 S of the translating wing (vehicle v): the lift and drag coefficients'
+    reference (S the planform, or `area`: the infinite wing's slab)."""
+    return 0.5 * v.air.density * hc.speed ** 2 * (hc.area if area is None else area)
 
 
 def case_id(spec: TranslatingSpec) -> str:
-    return f"{spec.vehicle}-{spec.mesh}-alpha{spec.alpha_deg:+05.1f}"
+    tail = "" if spec.planform == "finite" else f"-{spec.planform}"
+    return f"{spec.vehicle}-{spec.level().name}-alpha{spec.alpha_deg:+05.1f}{tail}"
 
 
 # ---- the reduced-order side -----------------------------------------------------------------
@@ -355,9 +466,10 @@ CASE_KEYS = ("spec", "cells", "layers", "checkMesh", "iterations_run", "stopped_
              "lift_spread", "wall_time_s", "cpu_time_s")
 
 
-def results_from_work(work: Path, mesh: str, vehicle: str = "samarai") -> list[dict]:
+def results_from_work(work: Path, mesh: str, vehicle: str = "samarai", planform: str = "finite") -> list[dict]:
     """The result.json of each case of this level under work (written by run_case or record_case)."""
     results = [json.loads(p.read_text()) for p in sorted(Path(work).glob(f"{vehicle}-{mesh}-alpha*/result.json"))]
+    results = [r for r in results if r["spec"].get("planform", "finite") == planform]
     if not results:
         raise MonocopterError(f"translating collect: no {vehicle}-{mesh}-alpha*/result.json under {work}")
     return results
@@ -383,6 +495,18 @@ def results_from_table(provenance: Path, mesh: str, vehicle: str = "samarai") ->
         out.append({**case, "vehicle_sha256": prov["vehicle_sha256"], "mesh_level": prov["mesh_level"],
                     "CL": case["lift_N"] / q, "CD": case["drag_N"] / q})
     return out
+
+
+def write_rows_csv(path: Path, columns, rows: list[dict]) -> Path:
+    """The rows as CSV (floats to 6 significant digits), written atomically; the folder is made."""
+    from ..atomic import write_text
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+    w.writeheader()
+    for row in rows:
+        w.writerow({k: (f"{x:.6g}" if isinstance(x, float) else x) for k, x in row.items()})
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return write_text(path, buf.getvalue())
 
 
 def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
@@ -412,14 +536,8 @@ def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
                      "deficit_vs_llt": 1 - c / mod["CL_llt"], "deficit_vs_llt_thin": 1 - c / mod["CL_llt_thin"],
                      "cells": r["cells"],
                      "iterations": r["iterations_run"], "cpu_s_mesh": cpu["snappyHexMesh"], "cpu_s_solve": cpu["simpleFoam"]})
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
-    w.writeheader()
-    for row in rows:
-        w.writerow({k: (f"{x:.6g}" if isinstance(x, float) else x) for k, x in row.items()})
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    csv_path = write_text(out / f"translating_{mesh}.csv", buf.getvalue())
+    csv_path = write_rows_csv(out / f"translating_{mesh}.csv", COLUMNS, rows)
     hc = hover_condition(v)
     prov = {
         "table": csv_path.name, "made": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
@@ -452,6 +570,11 @@ def main(argv=None) -> int:
     c.add_argument("--np", type=int, default=1)
     c.add_argument("--iterations", type=int, default=TranslatingSpec.iterations)
     c.add_argument("--vehicle", default="samarai")
+    c.add_argument("--planform", choices=PLANFORMS, default="finite")
+    c.add_argument("--wing-level", type=int, help="the wing's snappy surface level instead of the mesh level's")
+    c.add_argument("--layers", type=int, help="wall layers instead of the mesh level's")
+    c.add_argument("--band", type=float, help="chords of the wing's own cells about it (MeshLevel.band_chords)")
+    c.add_argument("--near-wake", type=float, help="chords of them behind the trailing edge (near_wake_chords)")
     k = sub.add_parser("collect", help="write the table from the cases' results")
     k.add_argument("--mesh", default="fam1")
     k.add_argument("--work", type=Path, help="folder of the cases")
@@ -464,6 +587,11 @@ def main(argv=None) -> int:
     r.add_argument("--alpha", type=float, nargs="+", required=True)
     r.add_argument("--work", type=Path, required=True)
     r.add_argument("--vehicle", default="samarai")
+    r.add_argument("--planform", choices=PLANFORMS, default="finite")
+    r.add_argument("--wing-level", type=int)
+    r.add_argument("--layers", type=int)
+    r.add_argument("--band", type=float)
+    r.add_argument("--near-wake", type=float)
     m = sub.add_parser("models", help="print the reduced-order lift coefficients only")
     m.add_argument("--alpha", type=float, nargs="+", required=True)
     m.add_argument("--vehicle", default="samarai")
@@ -473,13 +601,17 @@ def main(argv=None) -> int:
             for alpha in a.alpha:
                 spec = TranslatingSpec(vehicle=a.vehicle, alpha_deg=alpha, mesh=a.mesh, iterations=a.iterations,
                                        average_iterations=min(TranslatingSpec.average_iterations, a.iterations // 4),
-                                       nprocs=a.np)
+                                       nprocs=a.np, planform=a.planform, wing_level=a.wing_level, n_layers=a.layers,
+                                       band_chords=a.band, near_wake_chords=a.near_wake)
                 r = run_case(spec, a.work)
                 print(f"alpha {alpha:+.1f} deg: CL {r['CL']:.4f} CD {r['CD']:.4f} (spread {r['lift_spread']:.2%}), "
                       f"{r['cells']} cells, solver CPU {r['cpu_time_s']['simpleFoam']:.0f} s")
         elif a.cmd == "record":
             for alpha in a.alpha:
-                root = Path(a.work) / case_id(TranslatingSpec(vehicle=a.vehicle, alpha_deg=alpha, mesh=a.mesh))
+                root = Path(a.work) / case_id(TranslatingSpec(vehicle=a.vehicle, alpha_deg=alpha, mesh=a.mesh,
+                                                              planform=a.planform, wing_level=a.wing_level,
+                                                              n_layers=a.layers, band_chords=a.band,
+                                                              near_wake_chords=a.near_wake))
                 if not (root / "case" / "translating.json").is_file():
                     raise MonocopterError(f"translating record: no case at {root}")
                 res = record_case(root)
