@@ -198,6 +198,11 @@ def test_spec_names_the_bad_field(field, kw):
         tr.TranslatingSpec(**kw).check()
 
 
+def test_an_unknown_level_is_refused_before_the_case_is_named():
+    with pytest.raises(InputError, match="mesh"):
+        tr.case_id(tr.TranslatingSpec(mesh="fam9"))
+
+
 def test_the_infinite_wing_ladder_table(tmp_path):
     """infinite_wing.collect: per case the wall cell (background cell / 2^level), the 2-D table's and
     the thin airfoil's section lift at the case's angle, the CFD against the table; finite-wing

@@ -80,7 +80,10 @@ class TranslatingSpec:
     near_wake_chords: float | None = None
 
     def level(self) -> mesh3d.MeshLevel:
-        """The mesh level of the case: self.mesh with the wing_level and n_layers overrides."""
+        """The mesh level of the case: self.mesh with this spec's overrides (wing_level, n_layers,
+        band_chords, near_wake_chords) and a name that lists them."""
+        if self.mesh not in mesh3d.LEVELS:
+            raise InputError("translating case", "mesh", f"level '{self.mesh}'", ", ".join(mesh3d.LEVELS))
         lev = mesh3d.LEVELS[self.mesh]
         change = {}
         if self.wing_level is not None:
