@@ -22,7 +22,7 @@ from pathlib import Path
 
 from ..errors import MonocopterError
 from ..vehicle import load_vehicle
-from . import mesh3d, translating
+from . import translating
 
 UNSETTLED_SPREAD = 0.05     # a SIMPLE lift whose range over the averaging window exceeds this is not settled
 COLUMNS = ("level", "alpha_deg", "wall_cell_m", "wall_cell_over_chord", "n_layers", "layers_mean", "layer_thickness_m",
@@ -32,8 +32,7 @@ COLUMNS = ("level", "alpha_deg", "wall_cell_m", "wall_cell_over_chord", "n_layer
 
 def wall_cell(level: dict, span: float) -> float:
     """[m] the cell at the wing surface of a mesh level (its record): background cell / 2^level."""
-    return translating.core_cell(span, mesh3d.MeshLevel(**{**level, "wing_level": tuple(level["wing_level"])})) \
-        / 2 ** int(level["wing_level"][1])
+    return translating.core_cell(span, int(level["n_core"])) / 2 ** int(level["wing_level"][1])
 
 
 def results(work: Path, vehicle: str = "samarai") -> list[dict]:
@@ -45,8 +44,8 @@ def results(work: Path, vehicle: str = "samarai") -> list[dict]:
     return out
 
 
-def rows(res: list[dict], vehicle: str = "samarai") -> list[dict]:
-    v = load_vehicle(vehicle)
+def rows(res: list[dict], v) -> list[dict]:
+    """The table's rows of the cases' results, on vehicle v's section table."""
     hc = translating.hover_condition(v)
     name, table = translating._section(v)
     alpha_l0 = translating.thin_airfoil_zero_lift(name)
@@ -72,10 +71,10 @@ def collect(work: Path, out: Path, vehicle: str = "samarai") -> tuple[Path, Path
     from ..filehash import sha256_file
     from ..tables.registry import table_path
     res = results(work, vehicle)
-    table_rows = rows(res, vehicle)
+    v = load_vehicle(vehicle)
+    table_rows = rows(res, v)
     out = Path(out)
     csv_path = translating.write_rows_csv(out / "infinite_wing.csv", COLUMNS, table_rows)
-    v = load_vehicle(vehicle)
     section = translating._section(v)[0]
     prov = {"table": csv_path.name, "made": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
             "command": "python -m monocopter.cfd3d.infinite_wing collect", "vehicle": vehicle,

@@ -156,15 +156,15 @@ def pitched_wing(v, alpha: float):
     return dataclasses.replace(w, twist=np.asarray(w.twist, float) - t75 + alpha)
 
 
-def core_cell(span: float, lev: mesh3d.MeshLevel) -> float:
-    """[m] the level's background cell: 2.5 spans / n_core."""
-    return 2.5 * span / lev.n_core
+def core_cell(span: float, n_core: int) -> float:
+    """[m] a level's background cell: 2.5 spans / n_core (MeshLevel.n_core)."""
+    return 2.5 * span / n_core
 
 
 def slab_y(span: float, lev: mesh3d.MeshLevel) -> tuple[float, float]:
     """[m] y bounds of the infinite wing's slab: one background cell about mid-span (clear of
     the tip tubes, inside the wake box)."""
-    w = core_cell(span, lev)
+    w = core_cell(span, lev.n_core)
     return 0.5 * span - 0.5 * w, 0.5 * span + 0.5 * w
 
 
