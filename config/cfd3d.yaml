@@ -177,3 +177,8 @@ gci:
     fam1: tables/cfd3d_runs/default
     fam2: tables/cfd3d_runs/gci-fam2
     fam3: tables/cfd3d_runs/gci-fam3
+  # the banded levels (mesh3d.BAND_FAMILY) at the same anchors: each one's change against its
+  # plain level is the section-mesh part of that level's uncertainty (cfd3d.uncertainty); run with
+  #   python -m monocopter.cfd3d.sweep3d case --fidelity gci --case anchors-00 --mesh fam1-band --np 1 --out results/cfd3d/gci/fam1-band
+  band_levels:
+    fam1-band: tables/cfd3d_runs/gci-fam1-band

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.stats import t as student
 
-from monocopter.cfd3d import case3d, force_table, forces3d, gci_family, sweep3d, uncertainty
+from monocopter.cfd3d import case3d, force_table, forces3d, gci_family, mesh3d, sweep3d, uncertainty
 from monocopter.cfd3d.mesh_levels import wing_cell_size
 from monocopter.vehicle import vehicle_fingerprint
 
@@ -48,7 +48,7 @@ def _level_results(tmp_path, cfg, p_true, levels=("fam1", "fam2", "fam3"), err_f
 
 def test_gci_over_the_family_recovers_a_known_order_and_each_levels_error(tmp_path):
     cfg = sweep3d.load_config()
-    anchors, _ = gci_family.config_block(cfg)
+    anchors, _, _ = gci_family.config_block(cfg)
     assert [a["feather_deg"] for a in anchors] == [5.0, 20.0] and {a["rpm"] for a in anchors} == {600.0}
     rec = gci_family.family_record(anchors, _level_results(tmp_path, cfg, p_true=1.3))
     h1 = wing_cell_size("fam1")
@@ -85,7 +85,7 @@ def test_gci_over_the_family_recovers_a_known_order_and_each_levels_error(tmp_pa
 
 def test_gci_outside_the_asymptotic_range_or_with_a_level_missing_says_so(tmp_path):
     cfg = sweep3d.load_config()
-    anchors, _ = gci_family.config_block(cfg)
+    anchors, _, _ = gci_family.config_block(cfg)
     rec = gci_family.family_record(anchors, _level_results(tmp_path / "a", cfg, p_true=3.5))
     g = rec["anchors"][0]["loads"]["F"]
     assert g["p"] == pytest.approx(3.5, rel=1e-6) and g["asymptotic"] is False
@@ -133,7 +133,7 @@ def test_batch_means_half_width_of_the_window():
 
 def test_collect_writes_each_states_uncertainty_and_old_tables_read_as_unknown(tmp_path):
     cfg = sweep3d.load_config()
-    anchors, _ = gci_family.config_block(cfg)
+    anchors, _, _ = gci_family.config_block(cfg)
     folders = _level_results(tmp_path, cfg, p_true=1.3)
     rec = gci_family.family_record(anchors, folders)
     gci_path = gci_family.write_record(rec, tmp_path / "gci")[0]
@@ -180,10 +180,52 @@ def test_collect_writes_each_states_uncertainty_and_old_tables_read_as_unknown(t
         force_table.read_table(old)
 
 
+def test_a_banded_levels_change_at_the_anchors_is_counted_as_the_section_mesh_part(tmp_path):
+    """The banded fam1 (its wing's cells finer) at the two anchors, loads (1 + b) x fam1's with
+    b = -0.2 and -0.1: the record gives b per load, and collect adds |b| to every fam1 state's u
+    at the nearest anchor (u_band_F_rel); states far from both still take the nearest one's."""
+    cfg = sweep3d.load_config()
+    anchors, _, band_cfg = gci_family.config_block(cfg)
+    folders = _level_results(tmp_path, cfg, p_true=1.3)
+    banded = tmp_path / "fam1-band"
+    for cid, (sweep, _) in sweep3d.expand_cases(cfg, "default").items():
+        _, spec = sweep3d.case_spec(cfg, "default", cid, mesh="fam1")
+        if spec.rpm == 600 and spec.feather_deg in (5, 20):
+            b = -0.2 if spec.feather_deg == 5 else -0.1
+            base = json.loads((folders["fam1"] / cid / "result.json").read_text())
+            bspec = case3d.CaseSpec(**{**case3d.asdict(spec), "mesh": "fam1-band"})
+            _write(banded, cid, _result(cid, sweep, bspec, np.array(base["force_w_N"]) * (1 + b),
+                                        np.array(base["moment_w_Nm"]) * (1 + b)))
+    rec = gci_family.family_record(anchors, folders, {"fam1-band": banded})
+    for a, b in zip(rec["anchors"], (-0.2, -0.1)):
+        ch = a["band"]["fam1"]
+        assert ch["mesh"] == "fam1-band" and ch["status"] == "ok"
+        assert ch["change"]["F"] == pytest.approx(b, rel=1e-9) and ch["change"]["M"] == pytest.approx(b, rel=1e-9)
+        # components are fractions of |F| (|M|) of the plain level, as the GCI's are
+        f1 = a["loads"]["F"]["values"]["fam1"]
+        assert ch["change"]["Fz_N"] == pytest.approx(b * a["loads"]["Fz_N"]["values"]["fam1"] / f1, rel=1e-9)
+    assert "| 600 | 5 | fam1 | fam1-band | ok | -20.0 %" in gci_family.to_markdown(rec)
+    gci_path = gci_family.write_record(rec, tmp_path / "gci")[0]
+    csv_path, _ = sweep3d.collect(cfg, "default", folders["fam1"], tmp_path / "tables", gci=gci_path)
+    row = force_table.read_table(csv_path)[0].set_index("case")
+    g5 = rec["anchors"][0]["loads"]["F"]["gci_level"]["fam1"]
+    g20 = rec["anchors"][1]["loads"]["F"]["gci_level"]["fam1"]
+    assert row.loc["rpm-03", "u_band_F_rel"] == pytest.approx(0.2, rel=1e-9)
+    assert row.loc["rpm-03", "u_F_rel"] == pytest.approx(math.sqrt(g5 ** 2 + 0.2 ** 2 + 0.01 ** 2), rel=1e-8)
+    assert row.loc["rpm-00", "u_band_F_rel"] == pytest.approx(0.2, rel=1e-9)           # 100 RPM: nearest is 5 deg
+    assert row.loc["feather-06", "u_F_rel"] == pytest.approx(math.sqrt(g20 ** 2 + 0.1 ** 2 + 0.01 ** 2), rel=1e-8)
+    # the other levels have no banded result: their u is the GCI's alone
+    assert gci_family.family_record(anchors, folders)["anchors"][0]["band"] == {}
+    # a band level that is not one is refused, naming the field
+    with pytest.raises(Exception, match="band_levels"):
+        gci_family.family_record(anchors, folders, {"fam2": banded})
+    assert set(band_cfg) <= set(mesh3d.BAND_FAMILY)
+
+
 def test_steady_levels_are_judged_against_the_second_order_of_the_spatial_schemes(tmp_path):
     # p = 2.6: outside 0.5-2 x the transient's formal order 1, inside 0.5-2 x the steady results' 2
     cfg = sweep3d.load_config()
-    anchors, _ = gci_family.config_block(cfg)
+    anchors, _, _ = gci_family.config_block(cfg)
     folders = _level_results(tmp_path, cfg, p_true=2.6)
     a = gci_family.family_record(anchors, folders)["anchors"][0]
     assert a["p_formal"] == 1.0 and not a["loads"]["F"]["asymptotic"] and a["loads"]["F"]["safety"] == 3.0

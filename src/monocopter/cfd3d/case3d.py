@@ -153,7 +153,16 @@ def build_case(spec: CaseSpec, case_dir: Path) -> dict:
     geometry.write_stl(tri_dir / "tipRing.stl", "tipRing", ring)
     (case_dir / "system" / "blockMeshDict").write_text(mesh3d.block_mesh_dict(dom, lev))
     loc = (0.37 * dom.core_half, 0.29 * dom.core_half, 0.61 * dom.z_up)
-    (case_dir / "system" / "snappyHexMeshDict").write_text(mesh3d.snappy_dict(lev, stls, mesh3d.rotor_regions(lev, r_swept, span), loc))
+    regions, bands = mesh3d.rotor_regions(lev, r_swept, span), {}
+    if lev.band_chords > 0 or lev.near_wake_chords > 0:     # the banded family (mesh3d.BAND_FAMILY)
+        from .translating import hover_condition
+        chord = hover_condition(v).chord
+        bands = mesh3d.wing_bands(lev, chord)
+        if lev.near_wake_chords > 0:
+            wake = geometry.rotor_near_wake_triangles(v.wing, pl, lev.near_wake_chords * chord, 0.15 * chord, 0.05 * chord)
+            geometry.write_stl(tri_dir / "nearWake.stl", "nearWake", wake)
+            regions.append(("nearWake", 'type triSurfaceMesh; file "nearWake.stl";', lev.wing_level[1]))
+    (case_dir / "system" / "snappyHexMeshDict").write_text(mesh3d.snappy_dict(lev, stls, regions, loc, bands=bands))
 
     fixed_dt = spec.solver in ABSOLUTE_SOLVERS
     nx, ny = _split(int(spec.nprocs))

@@ -10,7 +10,8 @@ CSV columns, in this order (COLUMNS):
   Fx_b_N..Mz_b_Nm the same in body axes; NaN on failed rows;
 - drift, cells, mesh, solver, revolutions, t_end_s, wall_time_s;
 - u_F_rel (the state's numerical uncertainty, a fraction of |F|, 95 %), its parts
-  u_gci_F_rel (the level's GCI at the nearest anchor) and u_stat_F_rel (batch means),
+  u_gci_F_rel (the level's GCI at the nearest anchor), u_band_F_rel (its banded level's change
+  there: the section-mesh part) and u_stat_F_rel (batch means),
   u_Fx_rel..u_Mz_rel per component (fractions of |F| or |M|), u_anchor (which anchor):
   cfd3d.uncertainty defines them.  NaN = unknown; tables written before them read as all NaN.
 Provenance keys read back: table (the CSV's file name) and cases ([{case, status,
@@ -34,7 +35,7 @@ WIND_COLUMNS = ("Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm")
 BODY_COLUMNS = ("Fx_b_N", "Fy_b_N", "Fz_b_N", "Mx_b_Nm", "My_b_Nm", "Mz_b_Nm")
 STATE_COLUMNS = ("sweep", "case", "vehicle", "rpm", "coning_deg", "feather_deg", "pivot_r_m", "status")
 RUN_COLUMNS = ("drift", "cells", "mesh", "solver", "revolutions", "t_end_s", "wall_time_s")
-UNCERTAINTY_COLUMNS = ("u_F_rel", "u_gci_F_rel", "u_stat_F_rel") + tuple(f"u_{c}_rel" for c in COMPONENTS) + ("u_anchor",)
+UNCERTAINTY_COLUMNS = ("u_F_rel", "u_gci_F_rel", "u_band_F_rel", "u_stat_F_rel") + tuple(f"u_{c}_rel" for c in COMPONENTS) + ("u_anchor",)
 COLUMNS = STATE_COLUMNS + WIND_COLUMNS + BODY_COLUMNS + RUN_COLUMNS + UNCERTAINTY_COLUMNS
 STATUSES = ("ok", "unconverged", "failed")
 # what a reader needs (older tables may lack the run columns)

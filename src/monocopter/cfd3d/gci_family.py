@@ -20,6 +20,17 @@ the three levels are in the asymptotic range (monotone convergence, p within a f
 2 of the formal order P_FORMAL), else Fs = 3 with p = P_FORMAL; with two levels only,
 Fs = 3 and p = P_FORMAL; with fewer, no GCI.  Missing levels are named.  Written:
 <out>/gci_family.{json,csv,md}; sweep3d collect reads the json (cfd3d.uncertainty).
+
+The family refines every length by one ratio, so it keeps snappyHexMesh's thin shell of wall
+cells about the wing on every level, and the section error that shell makes (the infinite
+wing, docs/cfd3d.md) is not in the GCI.  The optional `band_levels` of the block name the
+banded levels' results (mesh3d.BAND_FAMILY: the same background, the wing's cells one level
+finer, with a band and a near wake of them); per anchor the record gives each banded level's
+change against its plain level,
+
+    band_change_k = (phi_band - phi_k) / (|F| or |M| of level k),
+
+which cfd3d.uncertainty counts as the level's section-mesh part.
 """
 from __future__ import annotations
 
@@ -36,7 +47,7 @@ import pandas as pd
 from ..errors import InputError, MonocopterError
 from ..foam.gci import gci3_h
 from .force_table import WIND_COLUMNS, read_table
-from .mesh3d import FAMILY_RATIO, LEVELS
+from .mesh3d import BAND_FAMILY, FAMILY, FAMILY_RATIO, LEVELS
 from .mesh_levels import wing_cell_size
 
 # transient results: the fixed Courant number ties dt to the cell size, and the time scheme is
@@ -131,22 +142,56 @@ def load_gci(load: str, levels: list[str], found: dict[str, dict], p_formal: flo
     return rec
 
 
-def family_record(anchors: list[dict], levels: dict[str, Path]) -> dict:
-    """The GCI record of every anchor over the levels {name: results source}, coarse to fine."""
+def plain_level(banded: str) -> str:
+    """The family level a banded level refines the wing of (fam1-band -> fam1)."""
+    if banded not in BAND_FAMILY:
+        raise InputError("gci", "band_levels", f"level '{banded}'", ", ".join(BAND_FAMILY))
+    return FAMILY[BAND_FAMILY.index(banded)]
+
+
+def _hit(results: list[dict], anchor: dict) -> dict | None:
+    """The anchor's result in one level's results (the last one found), failed ones left out."""
+    hits = [r for r in results if _same_state(r, anchor) and r["status"] != "failed"]
+    return hits[-1] if hits else None
+
+
+def _source(hit: dict) -> dict:
+    return {**{k: hit.get(k, "transient") for k in ("source", "status", "method")}, "reason": hit.get("reason", "")}
+
+
+def band_change(anchor: dict, found: dict[str, dict], band_results: dict[str, list[dict]]) -> dict:
+    """{plain level: {mesh, source..., change: {load: (phi_band - phi_plain) / scale_plain}}} of the
+    banded levels that have the anchor, where its plain level has it too."""
+    out = {}
+    for banded, results in band_results.items():
+        plain, hit = plain_level(banded), _hit(results, anchor)
+        if hit is None or plain not in found:
+            continue
+        base = found[plain]
+        out[plain] = {"mesh": banded, **_source(hit),
+                      "change": {ld: (hit["loads"][ld] - base[ld]) / _scale(ld, base) for ld in LOADS}}
+    return out
+
+
+def family_record(anchors: list[dict], levels: dict[str, Path], band_levels: dict[str, Path] | None = None) -> dict:
+    """The GCI record of every anchor over the levels {name: results source}, coarse to fine, and
+    the banded levels' changes against their plain levels (band_levels {banded name: source})."""
     names = list(levels)
     h = [wing_cell_size(lv) for lv in names]
     if any(b >= a for a, b in zip(h, h[1:])):
         raise InputError("gci", "levels", f"{names} are not ordered coarse to fine", "the family's levels, coarse first")
     results = {lv: level_results(src, lv) for lv, src in levels.items()}
+    for lv in band_levels or {}:
+        plain_level(lv)                         # refuses a name that is not a banded level
+    band_results = {lv: level_results(src, lv) for lv, src in (band_levels or {}).items()}
     out = []
     for a in anchors:
         found, sources, missing = {}, {}, []
         for lv in names:
-            hits = [r for r in results[lv] if _same_state(r, a) and r["status"] != "failed"]
-            if hits:
-                found[lv] = hits[-1]["loads"]
-                sources[lv] = {k: hits[-1].get(k, "transient") for k in ("source", "status", "method")}
-                sources[lv]["reason"] = hits[-1].get("reason", "")
+            hit = _hit(results[lv], a)
+            if hit:
+                found[lv] = hit["loads"]
+                sources[lv] = _source(hit)
             else:
                 missing.append(lv)
         steady = bool(sources) and all(src["method"] == "steady" for src in sources.values())
@@ -155,12 +200,15 @@ def family_record(anchors: list[dict], levels: dict[str, Path]) -> dict:
         unconverged = [lv for lv, src in sources.items() if src["status"] != "ok"]
         out.append({"state": {k: a[k] for k in STATE_KEYS}, "levels": sources, "missing_levels": missing,
                     "unconverged_levels": unconverged,
-                    "p_formal": p_formal, "loads": {ld: load_gci(ld, names, found, p_formal) for ld in LOADS}})
+                    "p_formal": p_formal, "loads": {ld: load_gci(ld, names, found, p_formal) for ld in LOADS},
+                    "band": band_change(a, found, band_results)})
     return {"what": "grid convergence of the 3-D CFD over the mesh family at the anchor states; gci_level: "
-                    "Fs |phi_ext - phi_k| / (|F| or |M| of level k), a fraction (95 %)",
+                    "Fs |phi_ext - phi_k| / (|F| or |M| of level k), a fraction (95 %); band: the banded "
+                    "level's change (phi_band - phi_k) / (|F| or |M| of level k)",
             "levels": names, "ratio": FAMILY_RATIO,
             "p_formal": f"per anchor: {P_FORMAL_STEADY:g} if every level's result is steady, else {P_FORMAL:g}",
             "sources": {lv: str(src) for lv, src in levels.items()},
+            "band_sources": {lv: str(src) for lv, src in (band_levels or {}).items()},
             "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "anchors": out}
 
@@ -197,9 +245,16 @@ def to_markdown(rec: dict) -> str:
     notes += [f"- {a['state']['rpm']:g} RPM, feather {a['state']['feather_deg']:g} deg: {lv} {a['levels'][lv]['status']} "
               f"({a['levels'][lv]['reason']}): its value enters the GCI, flagged"
               for a in rec["anchors"] for lv in a.get("unconverged_levels", [])]
+    band = ["", "The banded levels (the wing's cells one level finer, a band of them 0.1 chord thick and a near "
+            "wake one chord long) against their plain levels, (banded - plain) / |F| or |M| of the plain level:", "",
+            "| rpm | feather_deg | level | banded | status | F | Fz_N | Fx_N | Mz_Nm |", "|---|---|---|---|---|---|---|---|---|"]
+    rows = [f"| {a['state']['rpm']:g} | {a['state']['feather_deg']:g} | {lv} | {b['mesh']} | {b['status']} | "
+            + " | ".join(f"{100 * b['change'][ld]:+.1f} %" for ld in ("F", "Fz_N", "Fx_N", "Mz_Nm")) + " |"
+            for a in rec["anchors"] for lv, b in a.get("band", {}).items()]
     return ("GCI of each level: Fs |extrapolated - value| / |F| (forces) or |M| (moments) of that level; "
             f"ratio {rec['ratio']}, formal order {rec['p_formal']}.\n\n" + "\n".join(lines) + "\n"
-            + ("\n" + "\n".join(notes) + "\n" if notes else ""))
+            + ("\n" + "\n".join(notes) + "\n" if notes else "")
+            + ("\n".join(band + rows) + "\n" if rows else ""))
 
 
 def write_record(rec: dict, out: Path) -> list[Path]:
@@ -219,7 +274,7 @@ def config_block(cfg: dict) -> tuple[list[dict], dict[str, Path]]:
     if not r.has("gci"):
         raise InputError(r.source, "gci", "no gci block", "anchors: [...] and levels: {fam1: DIR, ...}")
     g = r.sub("gci")
-    g.reject_unknown(("anchors", "levels"))
+    g.reject_unknown(("anchors", "levels", "band_levels"))
     anchors = []
     for a in g.items("anchors"):
         a.reject_unknown(STATE_KEYS)
@@ -232,7 +287,12 @@ def config_block(cfg: dict) -> tuple[list[dict], dict[str, Path]]:
     if not anchors or len(levels) < 2:
         raise InputError(r.source, "gci", f"{len(anchors)} anchors, levels {sorted(levels)}",
                          "at least one anchor and two mesh levels")
-    return anchors, levels
+    band = {}
+    if g.has("band_levels"):
+        bl = g.sub("band_levels")
+        bl.reject_unknown(BAND_FAMILY)
+        band = {str(k): Path(bl.string(str(k))) for k in bl.data}
+    return anchors, levels, band
 
 
 def main(argv=None) -> int:
@@ -244,7 +304,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default="tables/cfd3d")
     a = ap.parse_args(argv)
     try:
-        anchors, levels = config_block(load_config(a.config))
+        anchors, levels, band = config_block(load_config(a.config))
         if a.level:
             levels = {}
             for item in a.level:
@@ -252,7 +312,7 @@ def main(argv=None) -> int:
                 if not sep or name not in LEVELS:
                     raise InputError("--level", item, "not LEVEL=PATH", "LEVEL one of " + ", ".join(LEVELS))
                 levels[name] = Path(path)
-        rec = family_record(anchors, levels)
+        rec = family_record(anchors, levels, band)
         paths = write_record(rec, Path(a.out))
     except MonocopterError as exc:
         print(f"gci_family: error: {exc}", file=sys.stderr)

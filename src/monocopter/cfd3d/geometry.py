@@ -134,6 +134,28 @@ def disc_triangles(disc, n_seg: int = 48) -> np.ndarray:
     return _outward(np.array(tris) @ R.T + np.asarray(disc.center, float))
 
 
+def _sheet_triangles(q: np.ndarray, flip: bool) -> list[np.ndarray]:
+    """Triangles of a structured sheet q (na, nb, 3), normals along da x db (reversed if flip)."""
+    tris = []
+    for a in range(q.shape[0] - 1):
+        for b in range(q.shape[1] - 1):
+            p00, p10, p11, p01 = q[a, b], q[a + 1, b], q[a + 1, b + 1], q[a, b + 1]
+            for t in ((p00, p10, p11), (p00, p11, p01)):
+                tris.append(np.array(t[::-1] if flip else t))
+    return tris
+
+
+def block_triangles(p: np.ndarray) -> np.ndarray:
+    """Closed surface (N, 3, 3) of a structured block of points p (ni, nj, nk, 3), normals outward:
+    a refinement volume of any curved shape for snappyHexMesh (mode inside needs it closed)."""
+    p = np.asarray(p, float)
+    faces = [(p[:, :, -1], False), (p[:, :, 0], True),                      # k ends: da x db = +k
+             (p[-1], False), (p[0], True),                                    # i ends: (j, k)
+             (p[:, -1].transpose(1, 0, 2), False), (p[:, 0].transpose(1, 0, 2), True)]  # j ends: (k, i)
+    tris = [t for q, flip in faces for t in _sheet_triangles(q, flip)]
+    return _outward(np.array(tris))
+
+
 def _outward(tris: np.ndarray) -> np.ndarray:
     """Flip the whole surface if its signed volume is negative (normals pointing in)."""
     return tris if enclosed_volume(tris) > 0 else tris[:, ::-1, :]
@@ -189,6 +211,50 @@ def vehicle_surfaces(v: Vehicle, pl: Placement, n_chord: int = 24, n_seg: int = 
     if with_disc and v.disc is not None:
         out["disc"] = pl.to_cfd(disc_triangles(v.disc, n_seg))
     return out
+
+
+def trailing_edge(wing) -> np.ndarray:
+    """The trailing edge of every station, (n, 3) [m], reference frame (as _station_loop places it)."""
+    out = []
+    for i in range(len(wing.y)):
+        te = np.array([0.75 * wing.chord[i], 0.0, 0.0]) @ rot_y(wing.twist[i]).T
+        out.append(te + np.array([wing.x_quarter_chord[i], wing.y[i], wing.z_quarter_chord[i]]))
+    return np.array(out)
+
+
+def rotor_near_wake_triangles(wing, pl: Placement, length: float, half_thickness: float, pad: float,
+                              n_arc: int = 12, n_span: int = 48) -> np.ndarray:
+    """Closed volume (N, 3, 3) [m], CFD frame, of the rotating wing's near wake: its trailing edge
+    swept back along its circle about the spin axis (z; the vehicle turns with +Omega, so the wake
+    trails at decreasing azimuth) from `pad` ahead of it to `length` behind (at most a quarter
+    turn at the root), half_thickness above and below, the span's ends extended by pad.
+
+    Only the stations outboard of the one nearest the axis, where the radius grows along the span,
+    are swept: there the volume cannot fold over itself (snappyHexMesh's inside test needs that);
+    the wing inboard of them turns slowly and keeps the band (mesh3d.wing_bands) only."""
+    te = pl.to_cfd(trailing_edge(wing))
+    # n_span points along the straight edges between the stations: a sheet ruled between a few
+    # stations' arcs would cut inside the swept circles
+    u = np.linspace(0.0, len(te) - 1.0, n_span)
+    te = np.stack([np.interp(u, np.arange(len(te)), te[:, k]) for k in range(3)], axis=1)
+    r = np.hypot(te[:, 0], te[:, 1])
+    keep = [int(np.argmin(r))]
+    for i in range(keep[0] + 1, len(r)):
+        if r[i] > r[keep[-1]] + 1e-9:
+            keep.append(i)
+    if len(keep) < 2:
+        raise ValueError("the wing has no stretch whose distance from the spin axis grows along the span")
+    te, r = te[keep], r[keep]
+    phi, z = np.arctan2(te[:, 1], te[:, 0]), te[:, 2]
+    r = np.concatenate([[max(r[0] - pad, 0.25 * r[0])], r, [r[-1] + pad]])
+    phi, z = np.concatenate([[phi[0]], phi, [phi[-1]]]), np.concatenate([[z[0]], z, [z[-1]]])
+    s = np.linspace(-pad, length, n_arc)
+    ang = phi[:, None] - np.clip(s[None, :] / r[:, None], -0.5 * np.pi, 0.5 * np.pi)
+    p = np.empty((len(r), n_arc, 2, 3))
+    for k, dz in enumerate((-half_thickness, half_thickness)):
+        p[:, :, k, 0], p[:, :, k, 1] = r[:, None] * np.cos(ang), r[:, None] * np.sin(ang)
+        p[:, :, k, 2] = z[:, None] + dz
+    return block_triangles(p)
 
 
 def write_stl(path: Path, name: str, tris: np.ndarray) -> None:

@@ -41,7 +41,9 @@ class MeshLevel:
     # coarser out to three times that), and a box of them behind the trailing edge near_wake_chords
     # long: snappyHexMesh otherwise keeps only about two cells per level about a surface, and the
     # boundary layer's edge, the trailing-edge shear layer and the near wake fall in coarser cells
-    # (docs/cfd3d.md, the infinite wing).  0: none.  Applied by the translating wing (translating.py).
+    # (docs/cfd3d.md, the infinite wing).  0: none.  The translating wing's near wake is a box
+    # (translating.near_wake_box); the rotating case's follows the trailing edge's circle
+    # (case3d.near_wake_triangles).
     band_chords: float = 0.0
     near_wake_chords: float = 0.0
 
@@ -65,16 +67,24 @@ FAMILY_BASE = (8, 4, 8, 4)
 FAMILY_SURFACE = dict(wing_level=(5, 5), disc_level=(5, 5), tip_level=3, wake_level=2,
                       wing_mode="solid", n_layers=3)
 FAMILY = ("fam1", "fam2", "fam3")
+# The banded family: the same background, but the wing one level finer, with a band of its cells
+# 0.1 chord thick about it and a near wake of them one chord long: the cells that brought the
+# infinite wing's section to the 2-D table (+5 %, against +141 % on fam1; docs/cfd3d.md).
+BAND_FAMILY = ("fam1-band", "fam2-band", "fam3-band")
+BAND_SURFACE = dict(FAMILY_SURFACE, wing_level=(6, 6), band_chords=0.1, near_wake_chords=1.0)
 
 
-def family_level(k: int) -> MeshLevel:
-    """Level k (0 = coarsest) of the family: background counts FAMILY_BASE x FAMILY_RATIO^k."""
+def family_level(k: int, banded: bool = False) -> MeshLevel:
+    """Level k (0 = coarsest) of the family (or of the banded family): background counts
+    FAMILY_BASE x FAMILY_RATIO^k."""
     counts = []
     for n in FAMILY_BASE:
         x = n * FAMILY_RATIO ** k
         if abs(x - round(x)) > 1e-9:
             raise ValueError(f"family level {k}: {n} x {FAMILY_RATIO}^{k} = {x:g} cells is not a whole number")
         counts.append(int(round(x)))
+    if banded:
+        return MeshLevel(BAND_FAMILY[k], *counts, **BAND_SURFACE)
     return MeshLevel(FAMILY[k], *counts, **FAMILY_SURFACE)
 
 
@@ -84,7 +94,17 @@ LEVELS = {
     "medium": MeshLevel("medium", 12, 7, 9, 6, (4, 4), (3, 3), 3, 2),
     "fine":   MeshLevel("fine", 20, 12, 14, 10, (5, 5), (4, 5), 5, 3),
     **{name: family_level(k) for k, name in enumerate(FAMILY)},
+    **{name: family_level(k, banded=True) for k, name in enumerate(BAND_FAMILY)},
 }
+
+
+def wing_bands(lev: MeshLevel, chord: float) -> dict:
+    """snappy_dict's distance bands about the wing (MeshLevel.band_chords of `chord` [m]: the
+    wing's cells, then one level coarser out to three times that), {} when the level has none."""
+    if lev.band_chords <= 0:
+        return {}
+    top = lev.wing_level[1]
+    return {"wing": [(lev.band_chords * chord, top), (3 * lev.band_chords * chord, top - 1)]}
 
 
 def wing_cell_size(lev: MeshLevel, dom: "Domain") -> float:

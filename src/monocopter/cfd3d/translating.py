@@ -242,14 +242,6 @@ def near_wake_box(lev: mesh3d.MeshLevel, wing, chord: float, y_range: tuple[floa
     return [("nearWake", box, lev.wing_level[1])]
 
 
-def wing_bands(lev: mesh3d.MeshLevel, chord: float) -> dict:
-    """snappy_dict's distance bands about the wing (MeshLevel.band_chords), {} when none."""
-    if lev.band_chords <= 0:
-        return {}
-    top = lev.wing_level[1]
-    return {"wing": [(lev.band_chords * chord, top), (3 * lev.band_chords * chord, top - 1)]}
-
-
 def infinite_wing(v, alpha: float, span: float, lev: mesh3d.MeshLevel):
     """The 75 %-span section at alpha [rad], extruded straight along y one slab width beyond
     each side of the slab (the sides cut it; its closed ends lie outside the mesh)."""
@@ -295,7 +287,7 @@ def build_case(spec: TranslatingSpec, case_dir: Path) -> dict:
     y_range = (float(wing.y[0]), float(wing.y[-1])) if spec.planform == "finite" else slab_y(b, lev)
     regions = wing_regions(lev, b, float(np.max(wing.chord)), spec.planform) + near_wake_box(lev, wing, hc.chord, y_range)
     (case_dir / "system" / "snappyHexMeshDict").write_text(
-        mesh3d.snappy_dict(lev, {"wing": "wing.stl"}, regions, loc, bands=wing_bands(lev, hc.chord)))
+        mesh3d.snappy_dict(lev, {"wing": "wing.stl"}, regions, loc, bands=mesh3d.wing_bands(lev, hc.chord)))
     values = {"ITERATIONS": int(spec.iterations), "RHO": v.air.density, "NU": v.air.kinematic_viscosity,
               "SPEED": f"{hc.speed:.10g}", "NPROCS": int(spec.nprocs)}
     for rel in ("system/controlDict", "system/decomposeParDict", "constant/transportProperties", "0/U"):

@@ -3,6 +3,10 @@
 u_F_rel, a fraction of the state's |F| (95 %), is the root-sum-square of
 - the mesh level's GCI of |F| at the nearest anchor state of the same vehicle, from the
   mesh-family record (gci_family.json, cfd3d.gci_family), when it has one for this level;
+- at that anchor, the change of |F| from the level to its banded level (the wing's cells one
+  level finer, with a band and a near wake of them), where the record has one: the error of
+  the level's thin shell of wall cells, which the family's GCI does not see (u_band_F_rel;
+  the measured change itself, a factor 1: the banded level is not exact either);
 - the state's periodicity drift (forces3d.assess: change of the mean force between the
   last two averaging windows, / |F|);
 - the window mean's statistical half-width from batch means over its revolutions
@@ -24,7 +28,7 @@ import numpy as np
 
 from .force_table import UNCERTAINTY_COLUMNS, WIND_COLUMNS
 
-COMPONENT_COLUMNS = UNCERTAINTY_COLUMNS[3:9]      # u_Fx_rel .. u_Mz_rel
+COMPONENT_COLUMNS = tuple(c for c in UNCERTAINTY_COLUMNS if c[2:-4] in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"))
 
 
 def read_record(path: Path | None) -> dict | None:
@@ -83,9 +87,11 @@ def state_uncertainty(result: dict, record: dict | None) -> dict:
         return out
     gci = a["loads"]
     out["u_gci_F_rel"] = gci["F"]["gci_level"][s["mesh"]]
-    out["u_F_rel"] = _rss(out["u_gci_F_rel"], drift, stat[0])
+    band = a.get("band", {}).get(s["mesh"], {}).get("change", {})
+    out["u_band_F_rel"] = abs(band["F"]) if _finite(band.get("F")) else math.nan
+    out["u_F_rel"] = _rss(out["u_gci_F_rel"], out["u_band_F_rel"], drift, stat[0])
     for k, (col, load) in enumerate(zip(COMPONENT_COLUMNS, WIND_COLUMNS)):
-        out[col] = _rss(gci.get(load, {}).get("gci_level", {}).get(s["mesh"]), drift_c[k], stat[k + 1])
+        out[col] = _rss(gci.get(load, {}).get("gci_level", {}).get(s["mesh"]), band.get(load), drift_c[k], stat[k + 1])
     st = a["state"]
     out["u_anchor"] = f"{st['vehicle']} {st['rpm']:g} rpm feather {st['feather_deg']:g} coning {st['coning_deg']:g}"
     return out
