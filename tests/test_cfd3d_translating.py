@@ -179,6 +179,46 @@ def test_the_infinite_wing_is_the_sections_slab_on_the_levels_cells(tmp_path):
     assert tr.case_id(spec).endswith("-infinite") and tr.case_id(spec) != tr.case_id(tr.TranslatingSpec(alpha_deg=4.0, mesh="fam2"))
 
 
+def test_the_rectangular_wing_is_the_section_at_its_aspect_ratio_on_the_same_cells(tmp_path):
+    """planform rectangular: the 75 %-span section, straight, at alpha, aspect_ratio chords long
+    from y = 0; the box keeps the vehicle's background cell and its margins beyond both tips
+    (widened by whole cells), the tip tubes sit at the rectangle's ends, and the coefficients are
+    referred to chord x span; the references are of that wing."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    v = load_vehicle("samarai")
+    hc = tr.hover_condition(v)
+    lev = mesh3d.LEVELS["fam1"]
+    cell = tr.core_cell(hc.span, lev.n_core)
+    spec = tr.TranslatingSpec(alpha_deg=3.0, mesh="fam1", planform="rectangular", aspect_ratio=6.6)
+    facts = tr.build_case(spec, tmp_path / "c")
+    b = 6.6 * hc.chord
+    pts = _stl_points(tmp_path / "c" / "constant" / "triSurface" / "wing.stl")
+    assert pts[:, 1].min() == pytest.approx(0.0, abs=1e-12) and pts[:, 1].max() == pytest.approx(b, rel=1e-9)
+    for y in (0.0, b):
+        st = pts[np.abs(pts[:, 1] - y) < 1e-9]
+        le, te = st[np.argmin(st[:, 0])], st[np.argmax(st[:, 0])]
+        assert math.degrees(math.atan2(le[2] - te[2], te[0] - le[0])) == pytest.approx(3.0, abs=1e-6)
+        assert np.hypot(*(te - le)[[0, 2]]) == pytest.approx(hc.chord, rel=1e-6)
+    assert facts["reference_area_m2"] == pytest.approx(b * hc.chord, rel=1e-12)
+    bm = ParsedParameterFile(str(tmp_path / "c" / "system" / "blockMeshDict"))
+    ys = sorted({float(q[1]) for q in bm["vertices"]})
+    n_y = facts["box_cells"][1]
+    assert (ys[1] - ys[0]) / n_y == pytest.approx(cell, rel=1e-7)               # the same background cell
+    assert n_y == tr.box_counts(lev)[1] + math.ceil((b - hc.span) / cell)
+    assert 0.5 * (ys[0] + ys[1]) == pytest.approx(0.5 * b, rel=1e-7)
+    assert -ys[0] >= (tr.HALF_WIDTH - 0.5) * hc.span - 1e-9                    # at least the vehicle's margin
+    geo = ParsedParameterFile(str(tmp_path / "c" / "system" / "snappyHexMeshDict"))["geometry"]
+    assert float(geo["tip"]["point1"][1]) == pytest.approx(b, rel=1e-6) and float(geo["rootTip"]["point1"][1]) == 0.0
+    assert float(geo["wake"]["max"][1]) > b
+    assert tr.case_id(spec).endswith("-ar6.6")
+    # the reduced-order side flies the same rectangle: lifting line at AR 6.6
+    hw = tr.wing_condition(spec, hc)
+    assert hw.aspect_ratio == pytest.approx(6.6, rel=1e-12) and hw.area == pytest.approx(b * hc.chord, rel=1e-12)
+    for bad in ({"planform": "rectangular"}, {"aspect_ratio": 6.6}, {"planform": "rectangular", "aspect_ratio": 40.0}):
+        with pytest.raises(InputError, match="aspect_ratio"):
+            tr.TranslatingSpec(**bad).check()
+
+
 def test_a_level_variant_carries_its_wing_level_and_layers(tmp_path):
     spec = tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1", planform="infinite", wing_level=7, n_layers=8)
     lev = spec.level()

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from monocopter.foam.forces import (ForceFileError, parse_header, read_coefficient_file, read_coefficient_history,
+from monocopter.foam.forces import (ForceFileError, parse_header, read_force_bins, read_coefficient_file, read_coefficient_history,
                                     read_force_moment_history)
 from monocopter.foam.times import latest_time_dir, time_dirs, time_of
 
@@ -117,6 +117,37 @@ def test_force_moment_history_parses_v1912_and_merges_restarts(tmp_path):
 def test_force_moment_history_of_a_case_that_wrote_nothing_is_empty(tmp_path):
     t, F, M = read_force_moment_history(tmp_path / "postProcessing" / "forces")
     assert t.shape == (0,) and F.shape == M.shape == (0, 3)
+
+
+def _bin_file(path, times, lift, start=-1e-6, delta=0.02):
+    """A v1912 forceBin.dat: per bin the total, pressure and viscous vectors (lift in z)."""
+    n = lift.shape[1]
+    head = [f"# Force bins", f"# bins          : {n}", f"# start         : {start:.8e}", f"# end           : {start + n * delta:.8e}",
+            f"# delta         : {delta:.8e}", "# direction     : (0 1 0)",
+            "# Time " + " ".join(f"{k}:(total_x total_y total_z) {k}:(pressure_x pressure_y pressure_z) "
+                                 f"{k}:(viscous_x viscous_y viscous_z)" for k in range(n))]
+    rows = [f"{t:g}\t" + "\t".join(f"(0.1 0 {z:.6e})\t(0.05 0 {0.9 * z:.6e})\t(0.05 0 {0.1 * z:.6e})" for z in lz)
+            for t, lz in zip(times, lift)]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(head + rows) + "\n")
+
+
+def test_force_bins_give_each_strips_total_force(tmp_path):
+    post = tmp_path / "postProcessing" / "forces"
+    lift = np.array([[1.0, 2.0, 3.0], [1.5, 2.5, 3.5], [2.0, 3.0, 4.0]])
+    _bin_file(post / "0" / "forceBin.dat", [1, 2, 3], lift)
+    t, edges, total = read_force_bins(post)
+    assert t.tolist() == [1, 2, 3] and total.shape == (3, 3, 3)
+    assert edges == pytest.approx(-1e-6 + 0.02 * np.arange(4))
+    assert total[:, :, 2] == pytest.approx(lift) and total[:, :, 0] == pytest.approx(0.1)
+    # a restart from time 2 replaces the later samples of the first run
+    _bin_file(post / "2" / "forceBin.dat", [3, 4], lift[:2] + 10)
+    t, _, total = read_force_bins(post)
+    assert t.tolist() == [1, 2, 3, 4] and total[2, :, 2] == pytest.approx(lift[0] + 10)
+    # another bin layout in the restart is refused
+    _bin_file(post / "2" / "forceBin.dat", [3, 4], lift[:2], delta=0.03)
+    with pytest.raises(ForceFileError, match="other bins"):
+        read_force_bins(post)
 
 
 def test_header_brackets_group_vectors_but_stay_inside_names():

@@ -82,7 +82,7 @@ def collect(work: Path, out: Path, vehicle: str = "samarai") -> tuple[Path, Path
             "solver": "simpleFoam (OpenFOAM v1912), laminar, SIMPLEC, linearUpwind (openfoam_cases/wing3d)",
             "geometry": "the 75 %-span section extruded through a slab one background cell wide, slip sides",
             "section_table": f"tables/{section}.json", "section_table_sha256": sha256_file(table_path(section)),
-            "cases": [{k: r[k] for k in (*translating.CASE_KEYS, "mesh_level", "reference_area_m2")} for r in res]}
+            "cases": [translating.case_record(r, ("mesh_level", "reference_area_m2")) for r in res]}
     json_path = write_text(out / "infinite_wing.json", json.dumps(prov, indent=1))
     return csv_path, json_path, plot(table_rows, out / "infinite_wing.png")
 

@@ -55,9 +55,10 @@ TEMPLATE = "wing3d"
 # box around the wing, in spans: x from -UPSTREAM to DOWNSTREAM, y and z HALF_WIDTH either
 # side of mid-span; whole numbers of the family's background cell (2.5 spans / n_core)
 UPSTREAM, DOWNSTREAM, HALF_WIDTH = 2.5, 6.25, 3.125
-PLANFORMS = ("finite", "infinite")
+PLANFORMS = ("finite", "infinite", "rectangular")
 WAKE_SPANS = 20.0       # free wake kept this many spans behind the wing (max_age = WAKE_SPANS b / V)
 STEP_SPANS = 0.125      # free-wake time step: the wing moves this many spans per step
+SPAN_BINS = 12          # strips of the span loading (the forces function object's binData)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,6 +73,11 @@ class TranslatingSpec:
     # extruded through a slab one background cell wide with slip sides (a 2-D wing on the
     # 3-D mesh spec: the mesh's own section lift, without tips or downwash)
     planform: str = "finite"
+    # "rectangular": the 75 %-span section at its chord, straight and untwisted, of this aspect
+    # ratio (span = aspect_ratio x chord), both ends free, on the same cells (the background cell
+    # of the vehicle's span): does the finite wing's lift per section approach the infinite wing's
+    # as the span grows?
+    aspect_ratio: float | None = None
     # diagnostic variants of the level: its wing surface refinement level and wall layers
     # (None: the level's own); the case and its result carry the level they made
     wing_level: int | None = None
@@ -102,6 +108,11 @@ class TranslatingSpec:
     def check(self, source: str = "translating case") -> None:
         if self.planform not in PLANFORMS:
             raise InputError(source, "planform", f"'{self.planform}'", ", ".join(PLANFORMS))
+        if (self.planform == "rectangular") != (self.aspect_ratio is not None):
+            raise InputError(source, "aspect_ratio", f"{self.aspect_ratio} with planform {self.planform}",
+                             "a value for the rectangular planform only")
+        if self.aspect_ratio is not None and not 1.0 <= float(self.aspect_ratio) <= 20.0:
+            raise InputError(source, "aspect_ratio", f"value {self.aspect_ratio}", "1-20")
         if not -20.0 <= self.alpha_deg <= 20.0:
             raise InputError(source, "alpha_deg", f"value {self.alpha_deg:g}", "-20 to 20 deg")
         if self.mesh not in mesh3d.LEVELS or mesh3d.LEVELS[self.mesh].wing_mode != "solid":
@@ -168,9 +179,34 @@ def slab_y(span: float, lev: mesh3d.MeshLevel) -> tuple[float, float]:
     return 0.5 * span - 0.5 * w, 0.5 * span + 0.5 * w
 
 
-def box_counts(lev: mesh3d.MeshLevel, planform: str = "finite") -> tuple[int, int, int]:
+def wing_span(spec: "TranslatingSpec", hc: HoverCondition) -> float:
+    """[m] the span of the case's wing: the vehicle's, or aspect_ratio chords (rectangular)."""
+    return float(spec.aspect_ratio) * hc.chord if spec.planform == "rectangular" else hc.span
+
+
+def extra_y_cells(spec: "TranslatingSpec", hc: HoverCondition) -> int:
+    """Background cells the box gains in y for a rectangular wing longer than the vehicle's: its
+    span beyond the vehicle's, rounded up to whole cells (0 for the other planforms)."""
+    if spec.planform != "rectangular":
+        return 0
+    h = core_cell(hc.span, spec.level().n_core)
+    return max(0, int(math.ceil((wing_span(spec, hc) - hc.span) / h - 1e-9)))
+
+
+def box_y(spec: "TranslatingSpec", hc: HoverCondition) -> tuple[float, float]:
+    """[m] y bounds of the box: HALF_WIDTH vehicle spans about mid-span, widened by the extra
+    cells of a longer wing about its own mid-span; the infinite wing's slab."""
+    b, lev = hc.span, spec.level()
+    if spec.planform == "infinite":
+        return slab_y(b, lev)
+    half = HALF_WIDTH * b + 0.5 * extra_y_cells(spec, hc) * core_cell(b, lev.n_core)
+    mid = 0.5 * wing_span(spec, hc)
+    return mid - half, mid + half
+
+
+def box_counts(lev: mesh3d.MeshLevel, planform: str = "finite", extra_y: int = 0) -> tuple[int, int, int]:
     """Background cells (x, y, z) of the box: the level's core cell, 2.5 spans / n_core (the
-    infinite wing's slab is one cell wide)."""
+    infinite wing's slab is one cell wide; a longer wing's box extra_y more in y)."""
     out = []
     for length in (UPSTREAM + DOWNSTREAM, 2 * HALF_WIDTH, 2 * HALF_WIDTH):
         if planform == "infinite" and len(out) == 1:
@@ -179,19 +215,23 @@ def box_counts(lev: mesh3d.MeshLevel, planform: str = "finite") -> tuple[int, in
         n = length / 2.5 * lev.n_core
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"mesh level {lev.name}: {length:g} spans is {n:g} background cells, not a whole number")
-        out.append(int(round(n)))
+        out.append(int(round(n)) + (extra_y if len(out) == 1 else 0))
     return tuple(out)
 
 
-def block_mesh_dict(span: float, lev: mesh3d.MeshLevel, planform: str = "finite") -> str:
+def block_mesh_dict(span: float, lev: mesh3d.MeshLevel, planform: str = "finite",
+                    y_bounds: tuple[float, float] | None = None, extra_y: int = 0) -> str:
     """blockMeshDict of the box: uniform cells, patches inlet (x min), outlet (x max), sides
-    (slip; for the infinite wing the slab's y faces too, which makes them symmetry planes)."""
+    (slip; for the infinite wing the slab's y faces too, which makes them symmetry planes).
+    y_bounds and extra_y: a longer wing's box (box_y, extra_y_cells)."""
     x0, x1 = -UPSTREAM * span, DOWNSTREAM * span
     y0, y1 = (0.5 - HALF_WIDTH) * span, (0.5 + HALF_WIDTH) * span
     if planform == "infinite":
         y0, y1 = slab_y(span, lev)
+    if y_bounds is not None:
+        y0, y1 = y_bounds
     z0, z1 = -HALF_WIDTH * span, HALF_WIDTH * span
-    nx, ny, nz = box_counts(lev, planform)
+    nx, ny, nz = box_counts(lev, planform, extra_y)
     v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0), (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
     vtxt = "\n".join(f"    ({x:.8g} {y:.8g} {z:.8g})" for x, y, z in v)
     return f"""FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
@@ -212,18 +252,19 @@ boundary
 
 
 def wing_regions(lev: mesh3d.MeshLevel, span: float, chord: float,
-                 planform: str = "finite") -> list[tuple[str, str, int]]:
+                 planform: str = "finite", wing_span: float | None = None) -> list[tuple[str, str, int]]:
     """Refinement regions: the near wake (a box from ahead of the wing to 1.5 spans behind) at the
     level's wake level and a tube of radius 0.12 span (as around the rotating tip path) along
-    each end's trailing vortex at its tip level (the infinite wing has no ends: the box only)."""
-    b = span
+    each end's trailing vortex at its tip level (the infinite wing has no ends: the box only).
+    Sizes in vehicle spans `span`; a longer wing (wing_span) has the box and tubes at its ends."""
+    b, bw = span, span if wing_span is None else wing_span
     wake = (f"type searchableBox; min ({-0.2 * b:.6g} {-0.15 * b:.6g} {-0.25 * b:.6g}); "
-            f"max ({1.5 * b:.6g} {1.15 * b:.6g} {0.25 * b:.6g});")
+            f"max ({1.5 * b:.6g} {bw + 0.15 * b:.6g} {0.25 * b:.6g});")
     tube = lambda y: (f"type searchableCylinder; point1 ({-0.5 * chord:.6g} {y:.6g} 0); "  # noqa: E731
                       f"point2 ({1.5 * b:.6g} {y:.6g} 0); radius {0.12 * b:.6g};")
     out = [("wake", wake, lev.wake_level)]
-    if planform == "finite":
-        out += [("rootTip", tube(0.0), lev.tip_level), ("tip", tube(b), lev.tip_level)]
+    if planform != "infinite":
+        out += [("rootTip", tube(0.0), lev.tip_level), ("tip", tube(bw), lev.tip_level)]
     return out
 
 
@@ -242,17 +283,40 @@ def near_wake_box(lev: mesh3d.MeshLevel, wing, chord: float, y_range: tuple[floa
     return [("nearWake", box, lev.wing_level[1])]
 
 
-def infinite_wing(v, alpha: float, span: float, lev: mesh3d.MeshLevel):
-    """The 75 %-span section at alpha [rad], extruded straight along y one slab width beyond
-    each side of the slab (the sides cut it; its closed ends lie outside the mesh)."""
+def straight_section_wing(v, alpha: float, y0: float, y1: float):
+    """The 75 %-span section at its chord and alpha [rad], straight along y from y0 to y1."""
     w, hc = v.wing, hover_condition(v)
-    y0, y1 = slab_y(span, lev)
-    pad = y1 - y0
     two = lambda x: np.array([x, x], float)  # noqa: E731
-    return dataclasses.replace(w, y=np.array([y0 - pad, y1 + pad]), chord=two(hc.chord), twist=two(alpha),
+    return dataclasses.replace(w, y=np.array([y0, y1]), chord=two(hc.chord), twist=two(alpha),
                                section=(w.section[int(np.searchsorted(w.y, hc.y_station))],) * 2,
                                x_quarter_chord=two(np.interp(hc.y_station, w.y, w.x_quarter_chord)),
                                z_quarter_chord=two(0.0), flap=None)
+
+
+def infinite_wing(v, alpha: float, span: float, lev: mesh3d.MeshLevel):
+    """The 75 %-span section at alpha [rad], extruded straight along y one slab width beyond
+    each side of the slab (the sides cut it; its closed ends lie outside the mesh)."""
+    y0, y1 = slab_y(span, lev)
+    pad = y1 - y0
+    return straight_section_wing(v, alpha, y0 - pad, y1 + pad)
+
+
+def case_wing(spec: "TranslatingSpec", v, alpha: float):
+    """The case's wing at alpha [rad]: the vehicle's pitched, the slab's section, or the rectangle."""
+    hc = hover_condition(v)
+    if spec.planform == "finite":
+        return pitched_wing(v, alpha)
+    if spec.planform == "infinite":
+        return infinite_wing(v, alpha, hc.span, spec.level())
+    return straight_section_wing(v, alpha, 0.0, wing_span(spec, hc))
+
+
+def wing_condition(spec: "TranslatingSpec", hc: HoverCondition) -> HoverCondition:
+    """The hover condition with the case's wing's span, area and aspect ratio (the rectangle's)."""
+    if spec.planform != "rectangular":
+        return hc
+    b = wing_span(spec, hc)
+    return dataclasses.replace(hc, span=b, area=b * hc.chord, aspect_ratio=b / hc.chord)
 
 
 def reference_area(spec: "TranslatingSpec", hc: HoverCondition) -> float:
@@ -260,7 +324,7 @@ def reference_area(spec: "TranslatingSpec", hc: HoverCondition) -> float:
     if spec.planform == "infinite":
         y0, y1 = slab_y(hc.span, spec.level())
         return hc.chord * (y1 - y0)
-    return hc.area
+    return wing_condition(spec, hc).area
 
 
 def _fill(text: str, values: dict) -> str:
@@ -278,23 +342,26 @@ def build_case(spec: TranslatingSpec, case_dir: Path) -> dict:
     case_dir = Path(case_dir)
     tri_dir = case_from_template(TEMPLATE, case_dir)
     b, alpha = hc.span, math.radians(spec.alpha_deg)
-    wing = pitched_wing(v, alpha) if spec.planform == "finite" else infinite_wing(v, alpha, b, lev)
+    wing = case_wing(spec, v, alpha)
     tris = geometry.wing_triangles(wing)
     geometry.write_stl(tri_dir / "wing.stl", "wing", tris)
-    (case_dir / "system" / "blockMeshDict").write_text(block_mesh_dict(b, lev, spec.planform))
-    y_loc = 0.5 * b + 0.517 * HALF_WIDTH * b if spec.planform == "finite" else float(np.dot((0.283, 0.717), slab_y(b, lev)))
+    y_box, extra = box_y(spec, hc), extra_y_cells(spec, hc)
+    (case_dir / "system" / "blockMeshDict").write_text(block_mesh_dict(b, lev, spec.planform, y_box, extra))
+    y_loc = float(np.dot((0.283, 0.717), slab_y(b, lev))) if spec.planform == "infinite" else \
+        0.5 * wing_span(spec, hc) + 0.517 * (0.5 * (y_box[1] - y_box[0]))
     loc = (0.913 * DOWNSTREAM * b, y_loc, 0.377 * HALF_WIDTH * b)
-    y_range = (float(wing.y[0]), float(wing.y[-1])) if spec.planform == "finite" else slab_y(b, lev)
-    regions = wing_regions(lev, b, float(np.max(wing.chord)), spec.planform) + near_wake_box(lev, wing, hc.chord, y_range)
+    y_range = slab_y(b, lev) if spec.planform == "infinite" else (float(wing.y[0]), float(wing.y[-1]))
+    regions = (wing_regions(lev, b, float(np.max(wing.chord)), spec.planform, wing_span(spec, hc))
+               + near_wake_box(lev, wing, hc.chord, y_range))
     (case_dir / "system" / "snappyHexMeshDict").write_text(
         mesh3d.snappy_dict(lev, {"wing": "wing.stl"}, regions, loc, bands=mesh3d.wing_bands(lev, hc.chord)))
     values = {"ITERATIONS": int(spec.iterations), "RHO": v.air.density, "NU": v.air.kinematic_viscosity,
-              "SPEED": f"{hc.speed:.10g}", "NPROCS": int(spec.nprocs)}
+              "SPEED": f"{hc.speed:.10g}", "NPROCS": int(spec.nprocs), "SPAN_BINS": SPAN_BINS}
     for rel in ("system/controlDict", "system/decomposeParDict", "constant/transportProperties", "0/U"):
         p = case_dir / rel
         p.write_text(_fill(p.read_text(), values))
     facts = {"spec": dataclasses.asdict(spec), "hover": dataclasses.asdict(hc), "mesh_level": dataclasses.asdict(lev),
-             "box_cells": list(box_counts(lev, spec.planform)), "wing_triangles": int(len(tris)),
+             "box_cells": list(box_counts(lev, spec.planform, extra)), "wing_triangles": int(len(tris)),
              "reference_area_m2": reference_area(spec, hc),
              "wing_twist_deg": np.degrees(wing.twist).tolist()}
     (case_dir / "translating.json").write_text(json.dumps(facts, indent=1))
@@ -365,9 +432,31 @@ def record_case(root: Path) -> dict:
                              "simpleFoam": float(solver[-1][0]) if solver else None},
               "wall_time_s": {**(json.loads(mesh_wall.read_text()) if mesh_wall.is_file() else {}),
                               "simpleFoam": float(solver[-1][1]) if solver else None},
-              "lift_history_N": F[:: max(1, len(F) // 200), 2].tolist()}
+              "lift_history_N": F[:: max(1, len(F) // 200), 2].tolist(),
+              "span_loading": span_loading(case_dir, spec, spec.average_iterations)}
     write_text(root / "result.json", json.dumps(result, indent=1))
     return result
+
+
+def span_loading(case_dir: Path, spec: TranslatingSpec, average_iterations: int) -> dict | None:
+    """The wing's lift in SPAN_BINS strips along y (the forces function object's binData), mean
+    over the last average_iterations: strip edges [m], lift [N], and the strip's section lift
+    coefficient lift / (1/2 rho V^2 c dy) with the case wing's chord at the strip's middle.
+    None for a case run before the bins were written."""
+    from ..foam.forces import NoOutputError, read_force_bins
+    try:
+        _, edges, bins = read_force_bins(Path(case_dir) / "postProcessing" / "forces")
+    except (NoOutputError, FileNotFoundError):
+        return None
+    v = load_vehicle(spec.vehicle)
+    wing = case_wing(spec, v, math.radians(spec.alpha_deg))
+    hc = hover_condition(v)
+    lift = bins[-average_iterations:, :, 2].mean(axis=0)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    chord = np.interp(mid, wing.y, wing.chord)
+    q = 0.5 * v.air.density * hc.speed ** 2
+    return {"y_edges_m": edges.tolist(), "lift_N": lift.tolist(), "chord_m": chord.tolist(),
+            "cl": (lift / (q * chord * np.diff(edges))).tolist()}
 
 
 def dynamic_pressure_area(v, hc: HoverCondition, area: float | None = None) -> float:
@@ -377,7 +466,7 @@ def dynamic_pressure_area(v, hc: HoverCondition, area: float | None = None) -> f
 
 
 def case_id(spec: TranslatingSpec) -> str:
-    tail = "" if spec.planform == "finite" else f"-{spec.planform}"
+    tail = f"-ar{spec.aspect_ratio:g}" if spec.planform == "rectangular" else {"finite": "", "infinite": "-infinite"}[spec.planform]
     return f"{spec.vehicle}-{spec.level().name}-alpha{spec.alpha_deg:+05.1f}{tail}"
 
 
@@ -392,15 +481,17 @@ def _section(v):
     return name, section_model(name, required=True)
 
 
-def model_lift(v, alpha: float, n_elements: int = 16) -> dict:
-    """Lift coefficients of the wing at alpha [rad]: blade elements (inflow none, free wake) and LLT."""
+def model_lift(v, alpha: float, n_elements: int = 16, spec: TranslatingSpec | None = None) -> dict:
+    """Lift coefficients of the wing at alpha [rad]: blade elements (inflow none, free wake) and LLT;
+    the vehicle's wing, or the case's (spec: the rectangular planform)."""
     from ..aero.elements import span_edges, straight_wing_elements
     from ..aero.model import AeroModel
     from ..aero.wake import WakeSettings
 
-    hc = hover_condition(v)
+    spec = spec or TranslatingSpec()
+    hc = wing_condition(spec, hover_condition(v))
     name, table = _section(v)
-    wing = pitched_wing(v, alpha)
+    wing = case_wing(spec, v, alpha)
     els = straight_wing_elements(span_edges(float(wing.y[0]), float(wing.y[-1]), n_elements),
                                  lambda y: np.interp(y, wing.y, wing.chord), lambda y: np.interp(y, wing.y, wing.twist),
                                  section=name)
@@ -458,13 +549,21 @@ COLUMNS = ("alpha_deg", "CL_cfd", "CD_cfd", "lift_spread", "CL_2d", "CL_be_none"
 
 
 CASE_KEYS = ("spec", "cells", "layers", "checkMesh", "iterations_run", "stopped_early", "lift_N", "drag_N", "side_N",
-             "lift_spread", "wall_time_s", "cpu_time_s")
+             "lift_spread", "wall_time_s", "cpu_time_s", "span_loading")
 
 
-def results_from_work(work: Path, mesh: str, vehicle: str = "samarai", planform: str = "finite") -> list[dict]:
+def case_record(result: dict, extra: tuple = ()) -> dict:
+    """What a table's provenance keeps of a case's result: CASE_KEYS and `extra` (span_loading only
+    where the case wrote one: cases run before the bins have none)."""
+    return {k: result[k] for k in (*CASE_KEYS, *extra) if k != "span_loading" or result.get(k) is not None}
+
+
+def results_from_work(work: Path, mesh: str, vehicle: str = "samarai", planform: str = "finite",
+                      aspect_ratio: float | None = None) -> list[dict]:
     """The result.json of each case of this level under work (written by run_case or record_case)."""
     results = [json.loads(p.read_text()) for p in sorted(Path(work).glob(f"{vehicle}-{mesh}-alpha*/result.json"))]
-    results = [r for r in results if r["spec"].get("planform", "finite") == planform]
+    results = [r for r in results if r["spec"].get("planform", "finite") == planform
+               and r["spec"].get("aspect_ratio") == aspect_ratio]
     if not results:
         raise MonocopterError(f"translating collect: no {vehicle}-{mesh}-alpha*/result.json under {work}")
     return results
@@ -505,21 +604,24 @@ def write_rows_csv(path: Path, columns, rows: list[dict]) -> Path:
 
 
 def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
-            recorded: Path | None = None) -> tuple[Path, Path]:
+            recorded: Path | None = None, aspect_ratio: float | None = None) -> tuple[Path, Path]:
     """translating_<mesh>.csv and .json (provenance) from the result.json files under work, or from
     the cases a table already recorded (`recorded`, its .json): the references are always made anew
-    on today's section table."""
+    on today's section table.  aspect_ratio: the rectangular wing's cases instead
+    (translating_<mesh>-ar<A>.csv)."""
     from ..atomic import write_text
     from ..filehash import sha256_file
     from ..tables.registry import table_path
     if (work is None) == (recorded is None):
         raise MonocopterError("translating collect: give the case folder (--work) or a recorded table (--recorded)")
-    results = results_from_work(work, mesh, vehicle) if recorded is None else results_from_table(recorded, mesh, vehicle)
+    planform = "finite" if aspect_ratio is None else "rectangular"
+    results = (results_from_work(work, mesh, vehicle, planform, aspect_ratio) if recorded is None
+               else results_from_table(recorded, mesh, vehicle))
     v = load_vehicle(vehicle)
     rows = []
     for r in sorted(results, key=lambda r: r["spec"]["alpha_deg"]):
         a = r["spec"]["alpha_deg"]
-        mod = model_lift(v, math.radians(a))
+        mod = model_lift(v, math.radians(a), spec=TranslatingSpec(**r["spec"]))
         c = r["CL"]
         cpu = r["cpu_time_s"]
         rows.append({"alpha_deg": a, "CL_cfd": c, "CD_cfd": r["CD"], "lift_spread": r["lift_spread"],
@@ -532,8 +634,9 @@ def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
                      "cells": r["cells"],
                      "iterations": r["iterations_run"], "cpu_s_mesh": cpu["snappyHexMesh"], "cpu_s_solve": cpu["simpleFoam"]})
     out = Path(out)
-    csv_path = write_rows_csv(out / f"translating_{mesh}.csv", COLUMNS, rows)
-    hc = hover_condition(v)
+    name = f"translating_{mesh}" + ("" if aspect_ratio is None else f"-ar{aspect_ratio:g}")
+    csv_path = write_rows_csv(out / f"{name}.csv", COLUMNS, rows)
+    hc = wing_condition(TranslatingSpec(**results[0]["spec"]), hover_condition(v))
     prov = {
         "table": csv_path.name, "made": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "command": f"python -m monocopter.cfd3d.translating collect --mesh {mesh}"
@@ -549,9 +652,9 @@ def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
                                "thin-airfoil theory (no viscous effects)"},
         "section_table_sha256": sha256_file(table_path(_section(v)[0])),
         "cases_from": str(recorded) if recorded is not None else "case folders",
-        "cases": [{k: r[k] for k in CASE_KEYS} for r in results],
+        "cases": [case_record(r) for r in results],
     }
-    json_path = write_text(out / f"translating_{mesh}.json", json.dumps(prov, indent=1))
+    json_path = write_text(out / f"{name}.json", json.dumps(prov, indent=1))
     return csv_path, json_path
 
 
@@ -566,6 +669,7 @@ def main(argv=None) -> int:
     c.add_argument("--iterations", type=int, default=TranslatingSpec.iterations)
     c.add_argument("--vehicle", default="samarai")
     c.add_argument("--planform", choices=PLANFORMS, default="finite")
+    c.add_argument("--aspect-ratio", type=float, help="the rectangular planform's span / chord")
     c.add_argument("--wing-level", type=int, help="the wing's snappy surface level instead of the mesh level's")
     c.add_argument("--layers", type=int, help="wall layers instead of the mesh level's")
     c.add_argument("--band", type=float, help="chords of the wing's own cells about it (MeshLevel.band_chords)")
@@ -577,12 +681,14 @@ def main(argv=None) -> int:
                    help="a table's .json: its recorded CFD cases against the models on today's section table")
     k.add_argument("--out", type=Path, default=Path("tables/cfd3d/translating"))
     k.add_argument("--vehicle", default="samarai")
+    k.add_argument("--aspect-ratio", type=float, help="the rectangular wing's cases of this aspect ratio")
     r = sub.add_parser("record", help="write result.json of cases whose solve was stopped before its end")
     r.add_argument("--mesh", default="fam1")
     r.add_argument("--alpha", type=float, nargs="+", required=True)
     r.add_argument("--work", type=Path, required=True)
     r.add_argument("--vehicle", default="samarai")
     r.add_argument("--planform", choices=PLANFORMS, default="finite")
+    r.add_argument("--aspect-ratio", type=float)
     r.add_argument("--wing-level", type=int)
     r.add_argument("--layers", type=int)
     r.add_argument("--band", type=float)
@@ -596,7 +702,8 @@ def main(argv=None) -> int:
             for alpha in a.alpha:
                 spec = TranslatingSpec(vehicle=a.vehicle, alpha_deg=alpha, mesh=a.mesh, iterations=a.iterations,
                                        average_iterations=min(TranslatingSpec.average_iterations, a.iterations // 4),
-                                       nprocs=a.np, planform=a.planform, wing_level=a.wing_level, n_layers=a.layers,
+                                       nprocs=a.np, planform=a.planform, aspect_ratio=a.aspect_ratio,
+                                       wing_level=a.wing_level, n_layers=a.layers,
                                        band_chords=a.band, near_wake_chords=a.near_wake)
                 r = run_case(spec, a.work)
                 print(f"alpha {alpha:+.1f} deg: CL {r['CL']:.4f} CD {r['CD']:.4f} (spread {r['lift_spread']:.2%}), "
@@ -604,7 +711,8 @@ def main(argv=None) -> int:
         elif a.cmd == "record":
             for alpha in a.alpha:
                 root = Path(a.work) / case_id(TranslatingSpec(vehicle=a.vehicle, alpha_deg=alpha, mesh=a.mesh,
-                                                              planform=a.planform, wing_level=a.wing_level,
+                                                              planform=a.planform, aspect_ratio=a.aspect_ratio,
+                                                              wing_level=a.wing_level,
                                                               n_layers=a.layers, band_chords=a.band,
                                                               near_wake_chords=a.near_wake))
                 if not (root / "case" / "translating.json").is_file():
@@ -613,7 +721,7 @@ def main(argv=None) -> int:
                 print(f"alpha {alpha:+.1f} deg: CL {res['CL']:.4f} after {res['iterations_run']} iterations "
                       f"(spread {res['lift_spread']:.2%})")
         elif a.cmd == "collect":
-            paths = collect(a.mesh, a.work, a.out, a.vehicle, recorded=a.recorded)
+            paths = collect(a.mesh, a.work, a.out, a.vehicle, recorded=a.recorded, aspect_ratio=a.aspect_ratio)
             print("\n".join(map(str, paths)))
         else:
             v = load_vehicle(a.vehicle)

@@ -211,3 +211,37 @@ def read_force_moment_history(post_dir: str | Path) -> tuple[np.ndarray, np.ndar
     except NoOutputError:
         rows = np.zeros((0, 7))
     return rows[:, 0], rows[:, 1:4], rows[:, 4:7]
+
+
+def _bin_edges(path: Path) -> np.ndarray:
+    """The bin edges of a forceBin.dat (v1912 header '# bins : n', '# start : a', '# delta : d')."""
+    head = {}
+    for line in Path(path).read_text().splitlines():
+        if not line.startswith("#"):
+            break
+        key, sep, val = line.lstrip("#").partition(":")
+        if sep and key.strip() in ("bins", "start", "delta"):
+            head[key.strip()] = float(val.split()[0])
+    if set(head) != {"bins", "start", "delta"}:
+        raise ForceFileError(f"{path}: no bins / start / delta in its header")
+    return head["start"] + head["delta"] * np.arange(int(head["bins"]) + 1)
+
+
+def read_force_bins(post_dir: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t (n,), bin edges (nbin + 1,) along the bin direction [m], total force per bin [N] (n, nbin, 3))
+    of the forces function object's binData (forceBin.dat), restarts merged; each bin's columns
+    are (total, pressure, viscous) vectors, the total first."""
+    edges = []
+
+    def runs(folder: Path) -> list[np.ndarray]:
+        files = run_files(folder, "forceBin")
+        edges.extend(_bin_edges(f) for f in files)
+        return [read_table(f)[1] for f in files]
+    rows = read_restarts(post_dir, runs)
+    if any(len(e) != len(edges[0]) or not np.allclose(e, edges[0]) for e in edges):
+        raise ForceFileError(f"{post_dir}: the runs' forceBin.dat have other bins")
+    nbin = len(edges[0]) - 1
+    if rows.shape[1] != 1 + 9 * nbin:
+        raise ForceFileError(f"{post_dir}: forceBin.dat rows have {rows.shape[1]} values, not 1 + 9 x {nbin}")
+    total = rows[:, 1:].reshape(len(rows), nbin, 9)[:, :, :3]
+    return rows[:, 0], edges[0], total
