@@ -128,8 +128,8 @@ def test_a_recorded_table_is_re_referenced_with_its_cfd_kept(tmp_path):
     d = work / tr.case_id(tr.TranslatingSpec(alpha_deg=5.0))
     d.mkdir(parents=True)
     (d / "result.json").write_text(json.dumps(res))
-    csv1, js1 = tr.collect("fam1", work, tmp_path / "a")
-    csv2, js2 = tr.collect("fam1", None, tmp_path / "b", recorded=js1)
+    csv1, js1, _ = tr.collect("fam1", work, tmp_path / "a")
+    csv2, js2, _ = tr.collect("fam1", None, tmp_path / "b", recorded=js1)
     assert csv2.read_text() == csv1.read_text()
     p1, p2 = json.loads(js1.read_text()), json.loads(js2.read_text())
     assert p2["cases"] == p1["cases"] and p2["cases_from"] == str(js1)
@@ -310,3 +310,29 @@ def test_a_band_about_an_unknown_surface_is_refused():
         mesh3d.snappy_dict(mesh3d.LEVELS["fam1"], {"wing": "wing.stl"}, [], (0, 0, 0), bands={"disc": [(0.01, 5)]})
     with pytest.raises(InputError, match="band_chords"):
         tr.TranslatingSpec(band_chords=5.0).check()
+
+
+def test_the_span_loading_is_each_strips_lift_over_its_chord_and_width(tmp_path):
+    """span_loading.strip_loading: the bins' mean lift over the window, per strip cl = L / (q c dy)
+    with the wing's chord at the strip's middle; the plot is written where a case has one."""
+    from monocopter.cfd3d import span_loading
+    v = load_vehicle("samarai")
+    spec = tr.TranslatingSpec(alpha_deg=0.0, mesh="fam1")
+    wing = tr.case_wing(spec, v, 0.0)
+    post = tmp_path / "case" / "postProcessing" / "forces" / "0"
+    post.mkdir(parents=True)
+    edges = np.linspace(wing.y[0], wing.y[-1], 5)
+    lift = np.array([[0.01, 0.02, 0.02, 0.01], [0.03, 0.04, 0.04, 0.03]])     # the window is the last row
+    vec = lambda z: f"(0 0 {z})"  # noqa: E731
+    post.joinpath("forceBin.dat").write_text(
+        f"# bins : 4\n# start : {edges[0]}\n# delta : {edges[1] - edges[0]}\n# Time "
+        + " ".join(f"{k}:(total_x total_y total_z) {k}:(p_x p_y p_z) {k}:(v_x v_y v_z)" for k in range(4)) + "\n"
+        + "\n".join(f"{t} " + " ".join(f"{vec(z)} {vec(z)} {vec(0)}" for z in row) for t, row in zip((1, 2), lift)) + "\n")
+    q = 20.0
+    sl = span_loading.strip_loading(tmp_path / "case", wing, q, 1)
+    chord = np.interp(0.5 * (edges[1:] + edges[:-1]), wing.y, wing.chord)
+    assert sl["lift_N"] == pytest.approx(lift[-1]) and sl["y_edges_m"] == pytest.approx(edges)
+    assert sl["cl"] == pytest.approx(lift[-1] / (q * chord * np.diff(edges)), rel=1e-12)
+    assert span_loading.strip_loading(tmp_path / "none", wing, q, 1) is None
+    png = span_loading.plot([{"spec": {"alpha_deg": 0.0}, "span_loading": sl}], tmp_path / "s.png", "t", ("slab", 0.2))
+    assert png.stat().st_size > 1000 and span_loading.plot([{"spec": {"alpha_deg": 0.0}}], tmp_path / "n.png", "t") is None

@@ -50,6 +50,7 @@ import numpy as np
 from ..errors import InputError, MonocopterError
 from ..vehicle import load_vehicle, mass_properties
 from . import geometry, mesh3d
+from .span_loading import plot as plot_span_loading, strip_loading
 
 TEMPLATE = "wing3d"
 # box around the wing, in spans: x from -UPSTREAM to DOWNSTREAM, y and z HALF_WIDTH either
@@ -421,7 +422,8 @@ def record_case(root: Path) -> dict:
                         (case_dir / "log.solver").read_text())
     mesh_wall = root / "mesh_wall_s.json"
     last = F[-spec.average_iterations:]
-    q = dynamic_pressure_area(load_vehicle(spec.vehicle), HoverCondition(**facts["hover"]), facts.get("reference_area_m2"))
+    v, hc = load_vehicle(spec.vehicle), HoverCondition(**facts["hover"])
+    q = dynamic_pressure_area(v, hc, facts.get("reference_area_m2"))
     result = {**facts, "vehicle_sha256": vehicle_fingerprint(spec.vehicle), "iterations_run": int(it[-1]),
               "stopped_early": int(it[-1]) < spec.iterations,
               "lift_N": float(last[:, 2].mean()), "drag_N": float(last[:, 0].mean()), "side_N": float(last[:, 1].mean()),
@@ -433,30 +435,10 @@ def record_case(root: Path) -> dict:
               "wall_time_s": {**(json.loads(mesh_wall.read_text()) if mesh_wall.is_file() else {}),
                               "simpleFoam": float(solver[-1][1]) if solver else None},
               "lift_history_N": F[:: max(1, len(F) // 200), 2].tolist(),
-              "span_loading": span_loading(case_dir, spec, spec.average_iterations)}
+              "span_loading": strip_loading(case_dir, case_wing(spec, v, math.radians(spec.alpha_deg)),
+                                            dynamic_pressure_area(v, hc, 1.0), spec.average_iterations)}
     write_text(root / "result.json", json.dumps(result, indent=1))
     return result
-
-
-def span_loading(case_dir: Path, spec: TranslatingSpec, average_iterations: int) -> dict | None:
-    """The wing's lift in SPAN_BINS strips along y (the forces function object's binData), mean
-    over the last average_iterations: strip edges [m], lift [N], and the strip's section lift
-    coefficient lift / (1/2 rho V^2 c dy) with the case wing's chord at the strip's middle.
-    None for a case run before the bins were written."""
-    from ..foam.forces import NoOutputError, read_force_bins
-    try:
-        _, edges, bins = read_force_bins(Path(case_dir) / "postProcessing" / "forces")
-    except (NoOutputError, FileNotFoundError):
-        return None
-    v = load_vehicle(spec.vehicle)
-    wing = case_wing(spec, v, math.radians(spec.alpha_deg))
-    hc = hover_condition(v)
-    lift = bins[-average_iterations:, :, 2].mean(axis=0)
-    mid = 0.5 * (edges[1:] + edges[:-1])
-    chord = np.interp(mid, wing.y, wing.chord)
-    q = 0.5 * v.air.density * hc.speed ** 2
-    return {"y_edges_m": edges.tolist(), "lift_N": lift.tolist(), "chord_m": chord.tolist(),
-            "cl": (lift / (q * chord * np.diff(edges))).tolist()}
 
 
 def dynamic_pressure_area(v, hc: HoverCondition, area: float | None = None) -> float:
@@ -604,11 +586,12 @@ def write_rows_csv(path: Path, columns, rows: list[dict]) -> Path:
 
 
 def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
-            recorded: Path | None = None, aspect_ratio: float | None = None) -> tuple[Path, Path]:
+            recorded: Path | None = None, aspect_ratio: float | None = None) -> tuple[Path, Path, Path | None]:
     """translating_<mesh>.csv and .json (provenance) from the result.json files under work, or from
     the cases a table already recorded (`recorded`, its .json): the references are always made anew
     on today's section table.  aspect_ratio: the rectangular wing's cases instead
-    (translating_<mesh>-ar<A>.csv)."""
+    (translating_<mesh>-ar<A>.csv).  Also the span loading's plot (<name>-span.png) where the
+    cases have one (else None)."""
     from ..atomic import write_text
     from ..filehash import sha256_file
     from ..tables.registry import table_path
@@ -655,7 +638,8 @@ def collect(mesh: str, work: Path | None, out: Path, vehicle: str = "samarai",
         "cases": [case_record(r) for r in results],
     }
     json_path = write_text(out / f"{name}.json", json.dumps(prov, indent=1))
-    return csv_path, json_path
+    png = plot_span_loading(prov["cases"], out / f"{name}-span.png", f"Span loading, {name.removeprefix('translating_')}")
+    return csv_path, json_path, png
 
 
 def main(argv=None) -> int:
@@ -722,7 +706,7 @@ def main(argv=None) -> int:
                       f"(spread {res['lift_spread']:.2%})")
         elif a.cmd == "collect":
             paths = collect(a.mesh, a.work, a.out, a.vehicle, recorded=a.recorded, aspect_ratio=a.aspect_ratio)
-            print("\n".join(map(str, paths)))
+            print("\n".join(str(p) for p in paths if p))
         else:
             v = load_vehicle(a.vehicle)
             hc = hover_condition(v)
