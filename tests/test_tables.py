@@ -85,6 +85,16 @@ def test_report_flags_missed_targets(tmp_path):
                                   np.radians(f.settings.alpha_step_deg), f.flap_axis, f.re_axis)
     md = accuracy.write_report(tmp_path / "rep", model, pol, f, summary, loo, lfo).read_text()
     assert "**not met**" in md and "- cl: Re 40000" in md
+    # per sweep: one row per (Re, flap) with its alpha step and its own verdict, from the same errors
+    rows = [r for r in md.splitlines() if r.startswith("| 40000 |")]
+    assert len(rows) == 2 and all("**no**" in r for r in rows)
+    for r, fl in zip(rows, (0, 10)):
+        cells = [c.strip() for c in r.strip("|").split("|")]
+        m = (loo["flap"] == np.radians(fl)) & (loo["region"] == "attached")
+        e = np.abs(loo["loo_cl"][m] - loo["cfd_cl"][m])
+        a = np.sort(pol.alpha[pol.flap == np.radians(fl)])
+        assert float(cells[1]) == fl and float(cells[3]) == pytest.approx(np.degrees(np.median(np.diff(a))), abs=0.05)
+        assert int(cells[4]) == int(m.sum()) and float(cells[5]) == pytest.approx(np.sqrt(np.mean(e ** 2)), abs=1e-4)
 
 
 def _one_sided_slopes(m, a, fl, h):

@@ -291,6 +291,26 @@ def _misses(pred: dict, limit: int = 12) -> list[str]:
     return out
 
 
+def per_curve(pred: dict, polar: Polar) -> list[str]:
+    """Markdown rows of the attached-range leave-one-out error per (Re, flap) sweep, beside its
+    alpha spacing: whether a sweep meets the targets depends on how densely it is sampled."""
+    lines = ["| Re | flap [deg] | points | alpha step [deg] | attached held out | cl rms | cl max | cl met | "
+             "cd within target | cd met |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for re, fl in sorted({(r, f) for r, f in zip(pred["re"], pred["flap"])}):
+        a = np.sort(polar.alpha[(polar.re == re) & (polar.flap == fl)])
+        m = (pred["re"] == re) & (pred["flap"] == fl) & (pred["region"] == "attached")
+        step = f"{np.degrees(np.median(np.diff(a))):.1f}" if a.size > 1 else "-"
+        if not np.any(m):
+            lines.append(f"| {re:.0f} | {np.degrees(fl):+.0f} | {a.size} | {step} | 0 | - | - | - | - | - |")
+            continue
+        e = np.abs(pred["loo_cl"][m] - pred["cfd_cl"][m])
+        ok_cd = np.abs(pred["loo_cd"][m] - pred["cfd_cd"][m]) <= cd_tolerance(pred["cfd_cd"][m])
+        lines.append(f"| {re:.0f} | {np.degrees(fl):+.0f} | {a.size} | {step} | {int(m.sum())} | "
+                     f"{np.sqrt(np.mean(e ** 2)):.4f} | {e.max():.4f} | {'yes' if np.all(e <= CL_TARGET) else '**no**'} | "
+                     f"{100 * np.mean(ok_cd):.0f} % | {'yes' if np.all(ok_cd) else '**no**'} |")
+    return lines
+
+
 def misses_within_u95(pred: dict) -> dict:
     """Per coefficient: attached held-out misses (beyond the target) and how many of them lie
     within the CFD point's own 95 % half-width (the 'or' of the accuracy target)."""
@@ -386,6 +406,8 @@ def write_report(out_dir, model, polar: Polar, fit: SectionFit, summary: dict, l
              + (" (itself chosen by this leave-one-out error over a grid of ten penalties: mildly optimistic)."
                 if fit.settings.smoothing == "loo" else "."), ""]
     lines += _fmt_table(s)
+    lines += ["", "Per sweep (attached points held out; the alpha step is the sweep's median spacing, and a "
+              "held-out point is predicted across twice it):", "", *per_curve(loo, polar)]
     lines += ["", f"Attached-range targets (cl within {CL_TARGET}, cd within 5 % or 0.003): "
               + ("**met** at every held-out attached point." if met else
                  ("**not met** at every point, but met at every interior point (the misses are sweep ends, "
