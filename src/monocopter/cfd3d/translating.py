@@ -275,9 +275,8 @@ def near_wake_box(lev: mesh3d.MeshLevel, wing, chord: float, y_range: tuple[floa
     (of `chord`) behind, 0.15 chord above and below, over y_range; [] when the level has none."""
     if lev.near_wake_chords <= 0:
         return []
-    tw, c = np.asarray(wing.twist, float), np.asarray(wing.chord, float)
-    x_te = np.asarray(wing.x_quarter_chord, float) + 0.75 * c * np.cos(tw)
-    z_te = np.asarray(wing.z_quarter_chord, float) - 0.75 * c * np.sin(tw)
+    te = geometry.trailing_edge(wing)
+    x_te, z_te = te[:, 0], te[:, 2]
     pad = 0.05 * chord
     box = (f"type searchableBox; min ({x_te.min() - pad:.6g} {y_range[0] - pad:.6g} {z_te.min() - 0.15 * chord:.6g}); "
            f"max ({x_te.max() + lev.near_wake_chords * chord:.6g} {y_range[1] + pad:.6g} {z_te.max() + 0.15 * chord:.6g});")
