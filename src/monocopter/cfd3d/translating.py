@@ -679,6 +679,7 @@ def main(argv=None) -> int:
     m = sub.add_parser("models", help="print the reduced-order lift coefficients only")
     m.add_argument("--alpha", type=float, nargs="+", required=True)
     m.add_argument("--vehicle", default="samarai")
+    m.add_argument("--aspect-ratio", type=float, help="the rectangular wing of this aspect ratio instead")
     a = ap.parse_args(argv)
     try:
         if a.cmd == "case":
@@ -708,11 +709,14 @@ def main(argv=None) -> int:
             print("\n".join(str(p) for p in paths if p))
         else:
             v = load_vehicle(a.vehicle)
-            hc = hover_condition(v)
+            spec = TranslatingSpec(vehicle=a.vehicle, planform="finite" if a.aspect_ratio is None else "rectangular",
+                                   aspect_ratio=a.aspect_ratio)
+            spec.check("translating models")
+            hc = wing_condition(spec, hover_condition(v))
             print(f"hover: {hc.rpm:g} RPM, station y {hc.y_station:.3f} m at r {hc.radius:.4f} m, V {hc.speed:.3f} m/s, "
                   f"Re {hc.reynolds:.0f}, AR {hc.aspect_ratio:.3f}")
             for alpha in a.alpha:
-                mod = model_lift(v, math.radians(alpha))
+                mod = model_lift(v, math.radians(alpha), spec=spec)
                 print(f"alpha {alpha:+.1f} deg: " + ", ".join(f"{k} {x:.4f}" for k, x in mod.items()))
     except (MonocopterError, subprocess.CalledProcessError, RuntimeError) as exc:
         print(f"translating: error: {exc}", file=sys.stderr)
