@@ -207,7 +207,10 @@ def test_a_banded_levels_change_at_the_anchors_is_counted_as_the_section_mesh_pa
     assert "| 600 | 5 | fam1 | fam1-band | ok | -20.0 %" in gci_family.to_markdown(rec)
     gci_path = gci_family.write_record(rec, tmp_path / "gci")[0]
     csv_path, _ = sweep3d.collect(cfg, "default", folders["fam1"], tmp_path / "tables", gci=gci_path)
-    row = force_table.read_table(csv_path)[0].set_index("case")
+    df, prov = force_table.read_table(csv_path)
+    row = df.set_index("case")
+    stated = prov["uncertainty"]["level_gci"]
+    assert [x["band_F_rel"] for x in stated] == pytest.approx([-0.2, -0.1]) and stated[0]["band_level"] == "fam1-band"
     g5 = rec["anchors"][0]["loads"]["F"]["gci_level"]["fam1"]
     g20 = rec["anchors"][1]["loads"]["F"]["gci_level"]["fam1"]
     assert row.loc["rpm-03", "u_band_F_rel"] == pytest.approx(0.2, rel=1e-9)

@@ -365,8 +365,10 @@ def collect(cfg: dict, fidelity: str, results: Path, out: Path, allow_missing: b
                         "gci_record_sha256": sha256_file(gci) if gci_record else None,
                         "level_gci": uncertainty.level_summary(gci_record, str(fid.get("mesh", ""))),
                         "definition": "u_F_rel: root-sum-square of the level's GCI of |F| at the nearest anchor, "
-                                      "the periodicity drift and the window's batch-means half-width; a fraction "
-                                      "of |F|, 95 %; NaN (unknown) without a GCI for the level (docs/cfd3d.md)"},
+                                      "the change of |F| there to the level's banded level (the section-mesh part, "
+                                      "where measured), the periodicity drift and the window's batch-means "
+                                      "half-width; a fraction of |F|, 95 %; NaN (unknown) without a GCI for the "
+                                      "level (docs/cfd3d.md)"},
         "cases": prov_cases,
     }
     return write_table(rows, prov, table_path(out, fidelity))

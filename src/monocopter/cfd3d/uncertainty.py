@@ -99,15 +99,20 @@ def state_uncertainty(result: dict, record: dict | None) -> dict:
 
 def level_summary(record: dict | None, mesh: str) -> list[dict]:
     """What a table of this mesh level states of its GCI: per anchor, the level's GCI of |F|
-    and |M| (fractions, 95 %), how it was estimated, and the levels it rests on."""
+    and |M| (fractions, 95 %), how it was estimated, the levels it rests on, and the change of
+    |F| and |M| to the level's banded level (NaN where not measured)."""
     out = []
     for a in (record or {}).get("anchors", []):
         st, loads = a["state"], a["loads"]
+        band = a.get("band", {}).get(mesh, {})
         out.append({"anchor": f"{st['vehicle']} {st['rpm']:g} rpm feather {st['feather_deg']:g} coning {st['coning_deg']:g}",
                     "gci_F_rel": loads.get("F", {}).get("gci_level", {}).get(mesh, math.nan),
                     "gci_M_rel": loads.get("M", {}).get("gci_level", {}).get(mesh, math.nan),
                     "method": loads.get("F", {}).get("method", ""),
-                    "levels_found": [lv for lv in record["levels"] if lv not in a.get("missing_levels", [])]})
+                    "levels_found": [lv for lv in record["levels"] if lv not in a.get("missing_levels", [])],
+                    "band_level": band.get("mesh", ""),
+                    "band_F_rel": band.get("change", {}).get("F", math.nan),
+                    "band_M_rel": band.get("change", {}).get("M", math.nan)})
     return out
 
 
