@@ -124,6 +124,22 @@ def test_a_parameter_the_states_do_not_excite_keeps_its_prior_width(models, synt
     assert both.correction.stall_delay == pytest.approx(0.45, abs=0.05)
 
 
+def test_a_parameter_held_at_a_bound_keeps_its_prior_variance():
+    """least_squares returns a zero Jacobian column for a parameter at an active bound: the
+    covariance keeps the prior variance there and inverts the rest without it (no LinAlgError)."""
+    from monocopter.calibrate.fit import laplace_covariance
+    rng = np.random.default_rng(1)
+    sd = np.array([0.5, 0.5, 2.0, 0.3])
+    data = rng.normal(size=(12, 4))
+    full = np.vstack([data, np.diag(1 / sd)])
+    assert laplace_covariance(full, sd) == pytest.approx(np.linalg.inv(full.T @ full), rel=1e-12)
+    held = full.copy()
+    held[:, 3] = 0.0
+    cov = laplace_covariance(held, sd)
+    assert cov[3, 3] == pytest.approx(sd[3] ** 2) and np.all(cov[3, :3] == 0) and np.all(cov[:3, 3] == 0)
+    assert cov[:3, :3] == pytest.approx(np.linalg.inv(held[:, :3].T @ held[:, :3]), rel=1e-12)
+
+
 def test_stall_delay_raises_the_lift_past_stall_only():
     """The augmentation leaves the attached lift line and pulls the stalled lift towards it."""
     from monocopter.calibrate.correction import stall_delay

@@ -91,6 +91,19 @@ def whitened(relerr: np.ndarray, w: list[np.ndarray]) -> np.ndarray:
     return np.concatenate([w[k] @ relerr[:, k] for k in range(relerr.shape[1])])
 
 
+def laplace_covariance(jac: np.ndarray, prior_std: np.ndarray) -> np.ndarray:
+    """The parameters' covariance (J^T J)^-1 at the MAP point (J of the whitened residual and the
+    prior's rows).  least_squares returns a zero column for a parameter held at a bound (an active
+    constraint): the data give it no curvature there, so it keeps its prior variance and the others
+    are inverted without it (a held-out split that says nothing of one parameter can push it there)."""
+    jac = np.asarray(jac, float)
+    free = np.any(jac != 0.0, axis=0)
+    cov = np.diag(np.asarray(prior_std, float) ** 2)
+    jtj = jac[:, free].T @ jac[:, free]
+    cov[np.ix_(free, free)] = np.linalg.inv(jtj)
+    return cov
+
+
 def fit_correction(models: CorrectedModels, states: States, prior_mean=None, prior_std=None,
                    passes: int = 3, start: CorrectionFit | None = None) -> CorrectionFit:
     """The MAP correction on the states (module doc); prior_std None: correction.prior of the
@@ -122,7 +135,7 @@ def fit_correction(models: CorrectedModels, states: States, prior_mean=None, pri
         if abs(new - s_model) < 0.1 * s_model:
             break                       # the covariance below is that of the width used, within 10 %
         s_model = new
-    cov = np.linalg.inv(sol.jac.T @ sol.jac)
+    cov = laplace_covariance(sol.jac, sd)
     cost = 0.5 * float(np.sum(relerr(x) ** 2))
     return CorrectionFit(Correction(*map(float, x)), cost, nfev, cov, used)
 
