@@ -56,6 +56,15 @@ def write_bytes(path, data: bytes) -> Path:
     return Path(path)
 
 
+def save_png(fig, path, dpi: int = 120) -> Path:
+    """Save a matplotlib figure as PNG at ``path`` atomically, and close it."""
+    import matplotlib.pyplot as plt
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+    plt.close(fig)
+    return Path(path)
+
+
 def replace_together(pairs: list[tuple[Path, Path]]) -> None:
     """Move each finished temporary file onto its target, in order; if a move fails, put the
     targets already replaced back to their old content and remove the temporary files."""

@@ -92,7 +92,7 @@ def plot(table_rows: list[dict], path: Path) -> Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from ..atomic import atomic_path
+    from ..atomic import save_png
     fig, ax = plt.subplots(figsize=(7.2, 4.6))
     for k, a in enumerate(sorted({r["alpha_deg"] for r in table_rows})):
         sel = [r for r in table_rows if r["alpha_deg"] == a]
@@ -113,10 +113,7 @@ def plot(table_rows: list[dict], path: Path) -> Path:
     ax.set_title("Infinite wing on the 3-D mesh spec")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    return Path(path)
+    return save_png(fig, path)
 
 
 def main(argv=None) -> int:

@@ -35,7 +35,7 @@ def plot(cases: list[dict], path: Path, title: str, reference: tuple[str, float]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from ..atomic import atomic_path
+    from ..atomic import save_png
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for k, c in enumerate(sorted(rows, key=lambda c: c["spec"]["alpha_deg"])):
         sl = c["span_loading"]
@@ -50,7 +50,4 @@ def plot(cases: list[dict], path: Path, title: str, reference: tuple[str, float]
     ax.set_title(title)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    return Path(path)
+    return save_png(fig, path)
