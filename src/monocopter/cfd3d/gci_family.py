@@ -267,8 +267,9 @@ def write_record(rec: dict, out: Path) -> list[Path]:
     return paths
 
 
-def config_block(cfg: dict) -> tuple[list[dict], dict[str, Path]]:
-    """Anchors and level sources of the config's `gci` block (paths relative to the working folder)."""
+def config_block(cfg: dict) -> tuple[list[dict], dict[str, Path], dict[str, Path]]:
+    """Anchors, level sources and banded-level sources (band_levels, {} if none) of the config's
+    `gci` block (paths relative to the working folder)."""
     from ..schema import Reader
     r = Reader(cfg, cfg.get("_source", "config"))
     if not r.has("gci"):

@@ -43,7 +43,7 @@ class MeshLevel:
     # boundary layer's edge, the trailing-edge shear layer and the near wake fall in coarser cells
     # (docs/cfd3d.md, the infinite wing).  0: none.  The translating wing's near wake is a box
     # (translating.near_wake_box); the rotating case's follows the trailing edge's circle
-    # (case3d.near_wake_triangles).
+    # (geometry.rotor_near_wake_triangles).
     band_chords: float = 0.0
     near_wake_chords: float = 0.0
 
